@@ -1,0 +1,159 @@
+"""Section 2 of the document: the real Fourier basis, Eq. 13-19, as claims."""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy import Eq, Integral, KroneckerDelta, Rational, Sum, cos, pi, sqrt
+
+from ..induction import partial_moment, step_residual
+from ..model import N, expect_one_sample, n, x
+from ..quantities import mean_power, power_variance
+from ..verdicts import Claim, Regime
+from .complex_basis import EQ6_RESIDUAL
+from .notation import COMPLEX, E_P, REAL, R_m, S_m, Var_P, Delta_rem, exact_forms
+
+_j = sp.Symbol("j", integer=True, positive=True)
+m_index = sp.Symbol("m", integer=True, nonnegative=True)
+n_index = sp.Symbol("n", integer=True, nonnegative=True)
+
+
+def _s(at: sp.Expr) -> sp.Expr:
+    return partial_moment("real", "S").subs(n, at)
+
+
+def _gram_entry(integral: sp.Expr) -> sp.Expr:
+    """Each Integral over one sample by ``expect_one_sample``: sinc keeps the m = n seam right.
+
+    (SymPy's own integrate of exp(2 pi i (m - n) x) for integer m, n returns 0, wrong at m = n.)
+    """
+    return integral.replace(Integral, lambda body, limits: expect_one_sample(body))
+
+
+_p = sp.Symbol("p", integer=True, positive=True)
+_q = sp.Symbol("q", integer=True, nonnegative=True)
+
+
+def _index_cases(include_zero: bool):
+    """Every pair (m, n): the diagonal m = n = p, the off-diagonal n = m + p, and (0, 0)."""
+
+    def reduce(d: sp.Expr) -> list[sp.Expr]:
+        low = _q if include_zero else _q + 1
+        cases = [d.subs({m_index: _p, n_index: _p}), d.subs({m_index: low, n_index: low + _p})]
+        if include_zero:
+            cases.append(d.subs({m_index: 0, n_index: 0}))
+        return cases
+
+    return reduce
+
+
+INDEX_REGIMES = (
+    Regime("every m, n = 0, 1, 2, ...", "exact", _index_cases(include_zero=True)),
+    Regime("m, n >= 1 (omega = 0 excluded)", "exact", _index_cases(include_zero=False)),
+)
+
+_basis = lambda index: sqrt(2) * cos(2 * pi * index * x)  # noqa: E731  (Eq. 13 as printed)
+
+CLAIMS = (
+    Claim(
+        id="eq13",
+        equation="13",
+        section="2",
+        statement=Eq(Integral(_basis(m_index) * _basis(n_index), (x, 0, 1)), KroneckerDelta(m_index, n_index)),
+        conditions="integer omega = 0, 1, 2, ...; sqrt 2 keeps the basis orthonormal",
+        exact=_gram_entry,
+        rebuilt=lambda: Eq(
+            Integral(_basis(m_index) * _basis(n_index), (x, 0, 1)),
+            _gram_entry(Integral(_basis(m_index) * _basis(n_index), (x, 0, 1))),
+        ),
+        regimes=INDEX_REGIMES,
+        probes=({m_index: 0, n_index: 0}, {m_index: 1, n_index: 1}),
+    ),
+    Claim(
+        id="base_R1_real",
+        equation="(16)",
+        section="2",
+        statement=Eq(R_m(1), 1 / N),
+        conditions="the same induction as section 1, so the same base case",
+        exact=exact_forms("real"),
+        rebuilt=lambda: Eq(R_m(1), partial_moment("real", "R").subs(n, 1)),
+    ),
+    Claim(
+        id="eq16",
+        equation="16",
+        section="2",
+        statement=Eq(R_m(N), 1 / N + R_m(N - 1) + Delta_rem),
+        given={Delta_rem: EQ6_RESIDUAL},
+        conditions='"the same with Eq. 5": Delta_rem as in Eq. 6',
+        exact=exact_forms("real", "R"),
+        rebuilt=lambda: Eq(R_m(N), 1 / N + R_m(N - 1) + step_residual("real", "R")),
+    ),
+    Claim(
+        id="eq16_mean",
+        equation="16",
+        section="2",
+        statement=Eq(E_P(REAL), 1),
+        conditions='"thus the radial mean remains the same"',
+        exact=exact_forms("real"),
+        rebuilt=lambda: Eq(E_P(REAL), mean_power("real")),
+    ),
+    Claim(
+        id="eq17",
+        equation="17",
+        section="2",
+        statement=Eq(S_m(N), Rational(3, 2) / N**2 + S_m(N - 1) + 6 / N * R_m(N - 1) + Delta_rem),
+        given={Delta_rem: 0},
+        conditions="Delta_rem ignored, as for Eq. 10",
+        exact=exact_forms("real", "S"),
+        rebuilt=lambda: Eq(
+            S_m(N), Rational(3, 2) / N**2 + S_m(N - 1) + 6 / N * R_m(N - 1) + step_residual("real", "S")
+        ),
+    ),
+    Claim(
+        id="eq18",
+        equation="18",
+        section="2",
+        statement=Eq(S_m(N), 3 - Rational(3, 2) / N),
+        conditions="by induction from Eq. 17, residual ignored",
+        exact=exact_forms("real"),
+        rebuilt=lambda: Eq(S_m(N), _s(N)),
+    ),
+    Claim(
+        id="eq18_sum",
+        equation="18",
+        section="2",
+        statement=Eq(3 * N / (2 * N**2) + 6 / N * Sum((N - _j) / N, (_j, 1, N - 1)), 3 - Rational(3, 2) / N),
+        conditions="the arithmetic of the induction",
+        exact=lambda e: e,
+        rebuilt=lambda: Eq(
+            3 * N / (2 * N**2) + 6 / N * Sum((N - _j) / N, (_j, 1, N - 1)),
+            sp.simplify((3 * N / (2 * N**2) + 6 / N * Sum((N - _j) / N, (_j, 1, N - 1))).doit()),
+        ),
+    ),
+    Claim(
+        id="eq18_limit",
+        equation="18",
+        section="2",
+        statement=Eq(S_m(N), 3),
+        conditions="for a sufficiently large N",
+        exact=exact_forms("real"),
+        rebuilt=lambda: Eq(S_m(N), _s(N)),
+    ),
+    Claim(
+        id="eq19",
+        equation="19",
+        section="2",
+        statement=Eq(Var_P(REAL), 3 - 1**2),
+        conditions="S_m ~ 3 and R_m = 1",
+        exact=exact_forms("real"),
+        rebuilt=lambda: Eq(Var_P(REAL), power_variance("real")),
+    ),
+    Claim(
+        id="eq19_twice",
+        equation="19",
+        section="2",
+        statement=Eq(Var_P(REAL), 2 * Var_P(COMPLEX)),
+        conditions='"twice as much as the anisotropy when using the complex 1D Fourier basis"',
+        exact=exact_forms(None),
+        rebuilt=lambda: Eq(Var_P(REAL) - 2 * Var_P(COMPLEX), sp.factor(power_variance("real") - 2 * power_variance("complex"))),
+    ),
+)

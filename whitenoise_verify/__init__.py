@@ -1,0 +1,1 @@
+"""The command line of whitenoise-verify: it only composes ``derivations`` and ``numeric``."""
