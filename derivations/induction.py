@@ -155,4 +155,4 @@ def document_step(basis: str, moment: str) -> DocumentStep:
 
 def step_residual(basis: str, moment: str) -> sp.Expr:
     """Delta of the last step N-1 -> N (Eq. 6, 10, 16, 17), exact, in N and omega."""
-    return sp.expand(document_step(basis, moment).residual.subs(n, N))
+    return sp.factor(document_step(basis, moment).residual.subs(n, N))

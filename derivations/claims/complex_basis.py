@@ -9,7 +9,7 @@ from ..induction import partial_moment, step_residual
 from ..model import N, basis_function, n, omega, x
 from ..quantities import mean_power, power_variance
 from ..verdicts import Claim
-from .notation import COMPLEX, E_P, R_m, S_m, Var_P, Delta_rem, exact_forms
+from .notation import split_at_large_omega, COMPLEX, E_P, R_m, S_m, Var_P, Delta_rem, exact_forms
 
 _j = sp.Symbol("j", integer=True, positive=True)
 _theta = 2 * pi * omega * x
@@ -80,7 +80,7 @@ CLAIMS = (
         statement=Eq(E_P(COMPLEX), 1),
         conditions="by induction from Eq. 7",
         exact=exact_forms("complex"),
-        rebuilt=lambda: Eq(E_P(COMPLEX), mean_power("complex")),
+        rebuilt=lambda: Eq(E_P(COMPLEX), split_at_large_omega(mean_power("complex"))),
     ),
     Claim(
         id="eq10",
@@ -99,7 +99,7 @@ CLAIMS = (
         statement=Eq(S_m(N), 2 - 1 / N),
         conditions="by induction from Eq. 10, residual ignored",
         exact=exact_forms("complex"),
-        rebuilt=lambda: Eq(S_m(N), _s(N)),
+        rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
     ),
     Claim(
         id="eq11_sum",
@@ -118,7 +118,7 @@ CLAIMS = (
         statement=Eq(S_m(N), 2),
         conditions="for a large enough N",
         exact=exact_forms("complex"),
-        rebuilt=lambda: Eq(S_m(N), _s(N)),
+        rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
     ),
     Claim(
         id="eq12",
@@ -127,7 +127,7 @@ CLAIMS = (
         statement=Eq(Var_P(COMPLEX), 2 - 1**2),
         conditions="S_m ~ 2 and R_m = 1",
         exact=exact_forms("complex"),
-        rebuilt=lambda: Eq(Var_P(COMPLEX), power_variance("complex")),
+        rebuilt=lambda: Eq(Var_P(COMPLEX), split_at_large_omega(power_variance("complex"))),
     ),
 )
 

@@ -10,7 +10,7 @@ from typing import Callable
 
 import sympy as sp
 
-from ..induction import partial_moment, step_residual
+from ..induction import large_omega_limit, partial_moment, step_residual
 from ..model import n
 from ..quantities import anisotropy, averaged_mean, mean_power, power_variance, second_moment
 
@@ -30,6 +30,12 @@ A_r = sp.Function("A_r")
 """A_r(basis, K): anisotropy of the average of K periodograms."""
 E_avg = sp.Function("E_Pbar")
 """E of the average of K periodograms: E_avg(basis, K)."""
+
+
+def split_at_large_omega(expr: sp.Expr) -> sp.Expr:
+    """expr shown as its large-omega value plus the rest (the accumulated residual), unevaluated."""
+    limit = large_omega_limit(expr)
+    return sp.Add(limit, sp.factor(sp.expand(expr - limit)), evaluate=False)
 
 
 def exact_forms(basis: str | None, moment: str | None = None) -> Callable[[sp.Expr], sp.Expr]:

@@ -10,7 +10,7 @@ from ..model import N, expect_one_sample, n, x
 from ..quantities import mean_power, power_variance
 from ..verdicts import Claim, Regime
 from .complex_basis import EQ6_RESIDUAL
-from .notation import COMPLEX, E_P, REAL, R_m, S_m, Var_P, Delta_rem, exact_forms
+from .notation import split_at_large_omega, COMPLEX, E_P, REAL, R_m, S_m, Var_P, Delta_rem, exact_forms
 
 _j = sp.Symbol("j", integer=True, positive=True)
 m_index = sp.Symbol("m", integer=True, nonnegative=True)
@@ -94,7 +94,7 @@ CLAIMS = (
         statement=Eq(E_P(REAL), 1),
         conditions='"thus the radial mean remains the same"',
         exact=exact_forms("real"),
-        rebuilt=lambda: Eq(E_P(REAL), mean_power("real")),
+        rebuilt=lambda: Eq(E_P(REAL), split_at_large_omega(mean_power("real"))),
     ),
     Claim(
         id="eq17",
@@ -115,7 +115,7 @@ CLAIMS = (
         statement=Eq(S_m(N), 3 - Rational(3, 2) / N),
         conditions="by induction from Eq. 17, residual ignored",
         exact=exact_forms("real"),
-        rebuilt=lambda: Eq(S_m(N), _s(N)),
+        rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
     ),
     Claim(
         id="eq18_sum",
@@ -136,7 +136,7 @@ CLAIMS = (
         statement=Eq(S_m(N), 3),
         conditions="for a sufficiently large N",
         exact=exact_forms("real"),
-        rebuilt=lambda: Eq(S_m(N), _s(N)),
+        rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
     ),
     Claim(
         id="eq19",
@@ -145,7 +145,7 @@ CLAIMS = (
         statement=Eq(Var_P(REAL), 3 - 1**2),
         conditions="S_m ~ 3 and R_m = 1",
         exact=exact_forms("real"),
-        rebuilt=lambda: Eq(Var_P(REAL), power_variance("real")),
+        rebuilt=lambda: Eq(Var_P(REAL), split_at_large_omega(power_variance("real"))),
     ),
     Claim(
         id="eq19_twice",

@@ -8,7 +8,7 @@ from sympy import Eq, Rational, log
 from ..model import K
 from ..quantities import anisotropy, averaged_mean
 from ..verdicts import Claim
-from .notation import COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
+from .notation import split_at_large_omega, COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
 
 _exact = exact_forms(None)
 
@@ -36,7 +36,7 @@ CLAIMS = (
         statement=Eq(E_avg(COMPLEX, K), 1),
         conditions="since the expected value of each run is 1.0",
         exact=_exact,
-        rebuilt=lambda: Eq(E_avg(COMPLEX, K), averaged_mean("complex", K)),
+        rebuilt=lambda: Eq(E_avg(COMPLEX, K), split_at_large_omega(averaged_mean("complex", K))),
     ),
     Claim(
         id="runs_mean_real",
@@ -45,7 +45,7 @@ CLAIMS = (
         statement=Eq(E_avg(REAL, K), 1),
         conditions="since the expected value of each run is 1.0",
         exact=_exact,
-        rebuilt=lambda: Eq(E_avg(REAL, K), averaged_mean("real", K)),
+        rebuilt=lambda: Eq(E_avg(REAL, K), split_at_large_omega(averaged_mean("real", K))),
     ),
     _comparison("runs_inverse_K_complex", "2.1", "2.1", Eq(A_r(COMPLEX, K), A_r(COMPLEX, 1) / K),
                 "the variance of the average of K i.i.d. variables is 1/K of each one's"),
