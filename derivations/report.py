@@ -13,6 +13,7 @@ from importlib import resources
 import sympy as sp
 
 from .claims import claims
+from .quantities import residual_threshold
 from .verdicts import Claim, check
 
 
@@ -31,6 +32,7 @@ class Row:
     expected_condition: str | None
     statement_latex: str
     rebuilt_latex: str
+    threshold: str | None  # how large omega must be for a dropped residual to stay below epsilon
 
     @property
     def matches(self) -> bool:
@@ -54,6 +56,13 @@ def _equation_latex(eq: sp.Eq) -> str:
     return f"{sp.latex(eq.lhs)} = {sp.latex(eq.rhs)}"
 
 
+def _threshold(claim: Claim) -> str | None:
+    if claim.drops is None:
+        return None
+    bound = residual_threshold(*claim.drops)
+    return f"|accumulated residual| <= epsilon for every |omega| >= {sp.sstr(bound)}"
+
+
 def row(claim: Claim, expected: dict[str, dict]) -> Row:
     verdict = check(claim)
     rebuilt = claim.rebuilt()
@@ -72,6 +81,7 @@ def row(claim: Claim, expected: dict[str, dict]) -> Row:
         expected_condition=record.get("condition"),
         statement_latex=_equation_latex(claim.statement),
         rebuilt_latex=_equation_latex(rebuilt),
+        threshold=_threshold(claim),
     )
 
 

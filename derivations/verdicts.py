@@ -125,6 +125,7 @@ class Claim:
     precision: float | None = None  # half a unit of the last printed digit, for rounded numbers
     regimes: tuple[Regime, ...] = OMEGA_REGIMES
     probes: tuple[dict, ...] = PROBES
+    drops: tuple[str, str] | None = None  # (basis, moment) whose residual the statement drops
 
     @cached_property
     def _exact_sides(self) -> tuple[sp.Expr, sp.Expr]:

@@ -32,13 +32,15 @@ def _symbolic_table(rows) -> str:
         lines.append(f"{r.id:<{widths[0]}}  {r.equation:<{widths[1]}}  {r.verdict:<{widths[2]}}  {mark}")
     lines.append("")
     wrap = lambda label, text: textwrap.fill(  # noqa: E731
-        text, width=100, initial_indent=f"  {label:<10}", subsequent_indent=" " * 12, break_long_words=False)
+        text, width=100, initial_indent=f"  {label:<11}", subsequent_indent=" " * 13, break_long_words=False)
     for r in rows:
         lines.append(f"{r.id}  (Eq. {r.equation}, section {r.section}): {r.verdict}")
         lines.append(wrap("document", r.statement))
         if r.conditions:
             lines.append(wrap("as said", r.conditions))
         lines.append(wrap("rebuilt", r.rebuilt))
+        if r.threshold:
+            lines.append(wrap("threshold", r.threshold))
         lines.append(wrap("reason", r.reason))
         lines.append("")
     return "\n".join(lines)

@@ -72,6 +72,7 @@ CLAIMS = (
         conditions="for a sufficiently large omega",
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(R_m(N), 1 / N + R_m(N - 1) + step_residual("complex", "R")),
+        drops=("complex", "R"),
     ),
     Claim(
         id="eq8",
@@ -81,6 +82,7 @@ CLAIMS = (
         conditions="by induction from Eq. 7",
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(E_P(COMPLEX), split_at_large_omega(mean_power("complex"))),
+        drops=("complex", "R"),
     ),
     Claim(
         id="eq10",
@@ -91,6 +93,7 @@ CLAIMS = (
         conditions="Delta_rem can be ignored for a sufficiently large omega",
         exact=exact_forms("complex", "S"),
         rebuilt=lambda: Eq(S_m(N), 1 / N**2 + S_m(N - 1) + 4 / N * R_m(N - 1) + step_residual("complex", "S")),
+        drops=("complex", "S"),
     ),
     Claim(
         id="eq11",
@@ -100,6 +103,7 @@ CLAIMS = (
         conditions="by induction from Eq. 10, residual ignored",
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
+        drops=("complex", "S"),
     ),
     Claim(
         id="eq11_sum",

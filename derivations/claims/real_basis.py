@@ -95,6 +95,7 @@ CLAIMS = (
         conditions='"thus the radial mean remains the same"',
         exact=exact_forms("real"),
         rebuilt=lambda: Eq(E_P(REAL), split_at_large_omega(mean_power("real"))),
+        drops=("real", "R"),
     ),
     Claim(
         id="eq17",
@@ -107,6 +108,7 @@ CLAIMS = (
         rebuilt=lambda: Eq(
             S_m(N), Rational(3, 2) / N**2 + S_m(N - 1) + 6 / N * R_m(N - 1) + step_residual("real", "S")
         ),
+        drops=("real", "S"),
     ),
     Claim(
         id="eq18",
@@ -116,6 +118,7 @@ CLAIMS = (
         conditions="by induction from Eq. 17, residual ignored",
         exact=exact_forms("real"),
         rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
+        drops=("real", "S"),
     ),
     Claim(
         id="eq18_sum",

@@ -1,0 +1,32 @@
+"""derivations depends on SymPy alone and never imports numeric."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _imported_modules(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text())
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def test_derivations_source_imports_only_sympy_and_the_standard_library():
+    allowed = {"sympy", "mpmath", "__future__", "dataclasses", "functools", "itertools", "math", "typing",
+               "numbers", "json", "importlib"}
+    for path in (ROOT / "derivations").rglob("*.py"):
+        assert _imported_modules(path) <= allowed, path
+
+
+def test_importing_derivations_does_not_load_numeric_or_numpy():
+    code = "import sys, derivations; derivations.claims(); print(sorted(m for m in ('numeric', 'numpy') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
+    assert out.strip() == "[]"
