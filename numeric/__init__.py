@@ -1,8 +1,18 @@
-"""Numeric half of whitenoise-verify: the closed forms at high precision.
+"""Numeric half of whitenoise-verify: periodograms, Monte Carlo estimates, the campaign.
 
-``derivations`` supplies the exact expressions; this package evaluates them.
+``derivations`` supplies the exact expressions; this package evaluates them at high
+precision and checks them against seeded Monte Carlo runs.
 """
 
-from .exact import exact_value
+from .campaign import ALPHA, Check, CampaignResult, holm, run_campaign
+from .estimators import Moments
+from .exact import exact_expression, exact_value
+from .kernels import grid_periodogram, periodogram
+from .montecarlo import MonteCarloResult, monte_carlo, simulate
+from .radial import BandMeasurement, band_measurements
 
-__all__ = ["exact_value"]
+__all__ = [
+    "ALPHA", "BandMeasurement", "CampaignResult", "Check", "Moments", "MonteCarloResult", "band_measurements",
+    "exact_expression", "exact_value", "grid_periodogram", "holm", "monte_carlo", "periodogram", "run_campaign",
+    "simulate",
+]

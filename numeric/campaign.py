@@ -207,7 +207,7 @@ def _band_checks(seed: int, repetitions: int) -> list[Check]:
             Check("band", "radial mean", "radial_mean", basis, n, None, 1.0, 1.0, m.radial_mean, m.radial_mean_se),
             Check("band", f"anisotropy, K = {k}", "anisotropy", basis, n, None, exact_a, exact_a, m.anisotropy,
                   m.anisotropy_se),
-            Check("band", f"the document's level {10 * math.log10(document_a):.2f} dB", "anisotropy", basis, n, None,
+            Check("band", f"the document's level {document_a:g}", "anisotropy", basis, n, None,
                   exact_a, document_a, m.anisotropy, m.anisotropy_se, expect="decide"),
         ]
     return checks

@@ -40,7 +40,7 @@ def check_omegas(values: object) -> np.ndarray:
         raise InvalidArgument(f"omegas of shape {array.shape} must be a non-empty 1-D array of frequencies")
     bad = array[~np.isfinite(array)]
     if bad.size:
-        raise InvalidArgument(f"omega={bad[0]!r} must be a finite real number")
+        raise InvalidArgument(f"omega={float(bad[0])!r} must be a finite real number")
     return array
 
 

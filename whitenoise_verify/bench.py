@@ -18,3 +18,54 @@ def symbolic_cold_run(repeat: int) -> list[float]:
         )
         times.append(time.perf_counter() - start)
     return times
+
+
+def _rate(fn, evaluations: int, min_seconds: float = 0.5) -> float:
+    """Evaluations per second of fn, repeated until min_seconds have passed."""
+    fn()  # warm up (plans, caches)
+    count, start = 0, time.perf_counter()
+    while True:
+        fn()
+        count += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= min_seconds:
+            return count * evaluations / elapsed
+
+
+def kernel_throughput(n_samples: int = 1000, n_frequencies: int = 1000, runs: int = 4) -> list[str]:
+    """Sample x frequency evaluations per second of the naive sum and of each kernel, one run."""
+    import numpy as np
+
+    from numeric.kernels import grid_periodogram, naive_periodogram, periodogram
+
+    rng = np.random.default_rng(0)
+    samples = rng.random((runs, n_samples))
+    grid = np.arange(n_frequencies, dtype=np.float64)
+    evaluations = runs * n_samples * n_frequencies
+    rates = {
+        "naive numpy sum of exponentials": _rate(lambda: naive_periodogram("complex", samples, grid), evaluations),
+        "direct kernel, exact phase (any real omega)": _rate(lambda: periodogram("complex", samples, grid), evaluations),
+        "grid kernel, finufft (integer omega)": _rate(
+            lambda: grid_periodogram("complex", samples, n_frequencies - 1), evaluations),
+    }
+    naive = rates["naive numpy sum of exponentials"]
+    lines = [f"kernel throughput at N = {n_samples} samples, {n_frequencies} frequencies, complex basis:"]
+    lines += [f"  {name:<46} {rate:10.3g} evaluations/s  ({rate / naive:6.1f} x naive)" for name, rate in rates.items()]
+    return lines
+
+
+def plan_runs(budget: float, workers: int) -> int:
+    """--runs that fits the campaign into ``budget`` seconds, from a short timed pilot."""
+    import numpy as np
+
+    from numeric.campaign import OMEGAS, work_units
+    from numeric.montecarlo import simulate
+
+    pilot_runs, n_samples = 2048, 64
+    start = time.perf_counter()
+    simulate(("complex", "real"), n_samples, np.array(OMEGAS), pilot_runs, seed=0)
+    per_draw = (time.perf_counter() - start) / (pilot_runs * n_samples)
+    fixed = 6.0  # symbolic set-up, exact values and the band measurement, measured at about 5 s
+    usable = max(budget - fixed, 0.0) * max(1, workers) * 0.9  # 0.9: workers do not scale perfectly
+    runs = int(usable / (per_draw * work_units(1)))
+    return max(100, min(runs, 10**9))

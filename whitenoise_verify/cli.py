@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import textwrap
 
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
+DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
+MIN_RUNS, MAX_RUNS = 100, 10**9
+DEFAULT_WORKERS = min(2, os.cpu_count() or 1)
 
 
 class UsageError(Exception):
@@ -59,9 +63,34 @@ def run_symbolic(as_json: bool) -> int:
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
 
 
-def run_bench(repeat: int) -> int:
-    from .bench import symbolic_cold_run
+def run_montecarlo(seed: int, runs: int | None, budget: float | None, workers: int, as_json: bool) -> int:
+    from tqdm import tqdm
 
+    from numeric.campaign import run_campaign, work_units
+
+    from . import montecarlo_report
+    from .bench import plan_runs
+
+    if runs is None:
+        runs = plan_runs(budget, workers) if budget is not None else DEFAULT_RUNS
+        if budget is not None:
+            print(f"budget {budget:g} s: --runs {runs}", file=sys.stderr)
+    with tqdm(total=work_units(runs), unit="draw", unit_scale=True, file=sys.stderr, desc="montecarlo",
+              disable=None) as bar:
+        result = run_campaign(seed=seed, base_runs=runs, workers=workers,
+                              progress=lambda n_samples, done: bar.update(done * n_samples))
+    if as_json:
+        print(json.dumps(montecarlo_report.as_json(result), indent=1))
+    else:
+        print(montecarlo_report.text(result))
+    return EXIT_OK if result.ok else EXIT_MISMATCH
+
+
+def run_bench(repeat: int) -> int:
+    from .bench import kernel_throughput, symbolic_cold_run
+
+    for line in kernel_throughput():
+        print(line)
     times = symbolic_cold_run(repeat)
     best, median = min(times), sorted(times)[len(times) // 2]
     print(f"cold run of 'whitenoise-verify symbolic': best {best:.2f} s, median {median:.2f} s over {repeat} runs")
@@ -78,11 +107,46 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seed={text!r} is not an integer") from None
+    if not 0 <= value <= 2**63 - 1:
+        raise argparse.ArgumentTypeError(f"seed={value} must be an integer from 0 to 2**63 - 1")
+    return value
+
+
+def _runs(text: str) -> int:
+    value = _positive_int(text)
+    if not MIN_RUNS <= value <= MAX_RUNS:
+        raise argparse.ArgumentTypeError(f"runs={value} must be from {MIN_RUNS} to {MAX_RUNS}")
+    return value
+
+
+def _budget(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"budget={text!r} is not a number of seconds") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"budget={value} must be a positive, finite number of seconds")
+    return value
+
+
 def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="whitenoise-verify", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
+    mc = sub.add_parser("montecarlo", help="check the closed forms and the document by Monte Carlo")
+    mc.add_argument("--seed", type=_seed, default=0, help="seed of every random stream (default 0)")
+    size = mc.add_mutually_exclusive_group()
+    size.add_argument("--runs", type=_runs, help=f"runs at N >= 1024, more at small N (default {DEFAULT_RUNS})")
+    size.add_argument("--budget", type=_budget, help="seconds to spend; the runs are planned to fit")
+    mc.add_argument("--workers", type=_positive_int, default=DEFAULT_WORKERS,
+                    help=f"worker processes (default {DEFAULT_WORKERS}); results do not depend on it")
+    mc.add_argument("--json", action="store_true", help="print every check as JSON")
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_positive_int, default=3, help="runs to time (default 3)")
     return p
@@ -96,6 +160,11 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     if args.command == "symbolic":
         return run_symbolic(args.json)
+    if args.command == "montecarlo":
+        return run_montecarlo(args.seed, args.runs, args.budget, args.workers, args.json)
     if args.command == "bench":
         return run_bench(args.repeat)
-    return run_symbolic(as_json=False)
+    symbolic = run_symbolic(as_json=False)
+    print()
+    montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)
+    return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
