@@ -62,6 +62,7 @@ def plan_runs(budget: float, workers: int) -> int:
     from numeric.montecarlo import simulate
 
     pilot_runs, n_samples = 2048, 64
+    simulate(("complex", "real"), n_samples, np.array(OMEGAS), 2, seed=0)  # derives the printed terms once
     start = time.perf_counter()
     simulate(("complex", "real"), n_samples, np.array(OMEGAS), pilot_runs, seed=0)
     per_draw = (time.perf_counter() - start) / (pilot_runs * n_samples)
@@ -69,3 +70,22 @@ def plan_runs(budget: float, workers: int) -> int:
     usable = max(budget - fixed, 0.0) * max(1, workers) * 0.9  # 0.9: workers do not scale perfectly
     runs = int(usable / (per_draw * work_units(1)))
     return max(100, min(runs, 10**9))
+
+
+_RSS_PROBE = """
+import resource, numpy as np
+from numeric.campaign import OMEGAS
+from numeric.montecarlo import simulate
+simulate(("complex", "real"), {n}, np.array(OMEGAS), {runs}, seed=0)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def peak_memory(n_samples: int = 1024, run_counts: tuple[int, ...] = (2000, 8000)) -> list[str]:
+    """Peak RSS of a fresh process simulating the campaign's frequencies, for growing run counts."""
+    lines = [f"peak memory of the Monte Carlo at N = {n_samples}, 9 frequencies, both bases:"]
+    for runs in run_counts:
+        out = subprocess.run([sys.executable, "-c", _RSS_PROBE.format(n=n_samples, runs=runs)],
+                             capture_output=True, text=True, check=True).stdout
+        lines.append(f"  {runs:>7} runs: {int(out.split()[-1]) / 1024:6.0f} MiB peak RSS")
+    return lines

@@ -87,10 +87,10 @@ def run_montecarlo(seed: int, runs: int | None, budget: float | None, workers: i
 
 
 def run_bench(repeat: int) -> int:
-    from .bench import kernel_throughput, symbolic_cold_run
+    from .bench import kernel_throughput, peak_memory, symbolic_cold_run
 
-    for line in kernel_throughput():
-        print(line)
+    for line in kernel_throughput() + peak_memory():
+        print(line, flush=True)
     times = symbolic_cold_run(repeat)
     best, median = min(times), sorted(times)[len(times) // 2]
     print(f"cold run of 'whitenoise-verify symbolic': best {best:.2f} s, median {median:.2f} s over {repeat} runs")
