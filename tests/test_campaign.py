@@ -77,7 +77,7 @@ def test_a_wrong_exact_value_would_be_rejected():
     (["montecarlo", "--seed", "x"], "seed='x' is not an integer"),
     (["montecarlo", "--budget", "-3"], "budget=-3.0 must be a positive"),
     (["montecarlo", "--budget", "nan"], "budget=nan must be a positive"),
-    (["montecarlo", "--runs", "0"], "0 must be an integer >= 1"),
+    (["montecarlo", "--runs", "0"], "runs=0 must be from 100"),
     (["montecarlo", "--runs", "5"], "runs=5 must be from 100"),
     (["montecarlo", "--runs", "100", "--budget", "5"], "not allowed with argument"),
     (["montecarlo", "--workers", "0"], "0 must be an integer >= 1"),

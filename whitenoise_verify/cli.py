@@ -12,6 +12,8 @@ import os
 import sys
 import textwrap
 
+from derivations.errors import InvalidArgument
+
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
 DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
 MIN_RUNS, MAX_RUNS = 100, 10**9
@@ -97,41 +99,45 @@ def run_bench(repeat: int) -> int:
     return EXIT_OK
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if not value >= 1:
-        raise argparse.ArgumentTypeError(f"{value} must be an integer >= 1")
-    return value
+def _argument(name: str, convert, kind: str, check):
+    """An argparse type: convert the text, then apply the project's own check of the value."""
+
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
+        try:
+            return check(value)
+        except InvalidArgument as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return parse
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"seed={text!r} is not an integer") from None
-    if not 0 <= value <= 2**63 - 1:
-        raise argparse.ArgumentTypeError(f"seed={value} must be an integer from 0 to 2**63 - 1")
-    return value
+def _at_least_one(name: str):
+    def check(value: int) -> int:
+        if not value >= 1:
+            raise InvalidArgument(f"{name}={value} must be an integer >= 1")
+        return value
+
+    return check
 
 
-def _runs(text: str) -> int:
-    value = _positive_int(text)
+def _runs_in_range(value: int) -> int:
     if not MIN_RUNS <= value <= MAX_RUNS:
-        raise argparse.ArgumentTypeError(f"runs={value} must be from {MIN_RUNS} to {MAX_RUNS}")
+        raise InvalidArgument(f"runs={value} must be from {MIN_RUNS} to {MAX_RUNS}")
     return value
 
 
-def _budget(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"budget={text!r} is not a number of seconds") from None
-    if not (value > 0 and value < float("inf")):
-        raise argparse.ArgumentTypeError(f"budget={value} must be a positive, finite number of seconds")
-    return value
+def _check_seed(value: int) -> int:
+    from numeric.validation import check_seed
+    return check_seed(value)
+
+
+def _check_budget(value: float) -> float:
+    from numeric.validation import check_budget
+    return check_budget(value)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -140,15 +146,17 @@ def parser() -> argparse.ArgumentParser:
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
     mc = sub.add_parser("montecarlo", help="check the closed forms and the document by Monte Carlo")
-    mc.add_argument("--seed", type=_seed, default=0, help="seed of every random stream (default 0)")
+    mc.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
+                    help="seed of every random stream (default 0)")
     size = mc.add_mutually_exclusive_group()
-    size.add_argument("--runs", type=_runs, help=f"runs at N >= 1024, more at small N (default {DEFAULT_RUNS})")
-    size.add_argument("--budget", type=_budget, help="seconds to spend; the runs are planned to fit")
-    mc.add_argument("--workers", type=_positive_int, default=DEFAULT_WORKERS,
+    size.add_argument("--runs", type=_argument("runs", int, "an integer", _runs_in_range), help=f"runs at N >= 1024, more at small N (default {DEFAULT_RUNS})")
+    size.add_argument("--budget", type=_argument("budget", float, "a number of seconds", _check_budget),
+                      help="seconds to spend; the runs are planned to fit")
+    mc.add_argument("--workers", type=_argument("workers", int, "an integer", _at_least_one("workers")), default=DEFAULT_WORKERS,
                     help=f"worker processes (default {DEFAULT_WORKERS}); results do not depend on it")
     mc.add_argument("--json", action="store_true", help="print every check as JSON")
     bench = sub.add_parser("bench", help="measure the speed goals")
-    bench.add_argument("--repeat", type=_positive_int, default=3, help="runs to time (default 3)")
+    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3, help="runs to time (default 3)")
     return p
 
 
