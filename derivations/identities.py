@@ -86,6 +86,9 @@ def numerically_nonzero(expr: sp.Expr, trials: int = 3) -> bool:
 def vanishes_off_zero(expr: sp.Expr) -> bool:
     """True iff expr is identically 0 as a function of omega != 0 (and N, k, ...)."""
     expr = sp.sympify(expr).doit()
+    # Sums over the samples are opaque real quantities: each distinct one becomes a symbol.
+    sums = {s: sp.Dummy("sum", real=True) for s in expr.atoms(sp.Sum)}
+    expr = expr.xreplace(sums)
     if numerically_nonzero(expr):
         return False
     e = sp.expand(_with_sinc_opened(expr).rewrite(sp.exp))

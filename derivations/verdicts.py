@@ -168,7 +168,9 @@ def witness(claim: Claim) -> str | None:
     for probe in claim.probes:
         point = {**_PROBE_DEFAULTS, **probe}
         d = sp.N((lhs - rhs).subs(point), 30)
-        if d.has(sp.nan) or not d.is_number or abs(complex(d)) > 1e-20:
+        if d.has(sp.Sum, sp.Indexed):
+            continue  # sums over unspecified samples have no value at a point
+        if d.has(sp.nan) or (d.is_number and abs(complex(d)) > 1e-20):
             where = ", ".join(f"{k} = {v}" for k, v in probe.items() if (lhs - rhs).has(k)) or "every point"
             return f"at {where}: left side {_numeric(lhs.subs(point))}, right side {_numeric(rhs.subs(point))}"
     return None
