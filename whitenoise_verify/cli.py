@@ -14,6 +14,8 @@ import textwrap
 
 from derivations.errors import InvalidArgument
 
+from .outputs import OutputError
+
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
 DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
 MIN_RUNS, MAX_RUNS = 100, 10**9
@@ -88,6 +90,39 @@ def run_montecarlo(seed: int, runs: int | None, budget: float | None, workers: i
     return EXIT_OK if result.ok else EXIT_MISMATCH
 
 
+def run_latex(directory: str, pdf: bool) -> int:
+    from derivations.latex import document
+
+    from .outputs import build_pdf, output_directory, write_atomic
+
+    out = output_directory(directory)
+    text, snippets = document()
+    tex = write_atomic(out / "derivation.tex", text)
+    for name, body in snippets.items():
+        write_atomic(out / name, body)
+    print(f"wrote {tex} and {len(snippets)} snippets ({', '.join(list(snippets)[:3])}, ...) in {out}")
+    if not pdf:
+        return EXIT_OK
+    built, message = build_pdf(tex)
+    if built is None:
+        print(f"whitenoise-verify: {message}", file=sys.stderr)
+        return EXIT_MISMATCH
+    print(f"wrote {built}: {message}")
+    return EXIT_OK
+
+
+def run_plot(directory: str, seed: int) -> int:
+    from numeric.plots import figures
+
+    from .outputs import output_directory, save_figure_atomic
+
+    out = output_directory(directory)
+    for name, figure in figures(seed=seed):
+        for suffix in (".png", ".pdf"):
+            print(f"wrote {save_figure_atomic(figure, out / (name + suffix))}")
+    return EXIT_OK
+
+
 def run_bench(repeat: int) -> int:
     from .bench import kernel_throughput, peak_memory, symbolic_cold_run
 
@@ -155,6 +190,13 @@ def parser() -> argparse.ArgumentParser:
     mc.add_argument("--workers", type=_argument("workers", int, "an integer", _at_least_one("workers")), default=DEFAULT_WORKERS,
                     help=f"worker processes (default {DEFAULT_WORKERS}); results do not depend on it")
     mc.add_argument("--json", action="store_true", help="print every check as JSON")
+    tex = sub.add_parser("latex", help="write derivation.tex, one snippet per equation and the verdict table")
+    tex.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
+    tex.add_argument("--pdf", action="store_true", help="also compile derivation.pdf with pdflatex or latexmk")
+    plot = sub.add_parser("plot", help="draw the radial mean, anisotropy and threshold figures (PNG and PDF)")
+    plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
+    plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
+                      help="seed of the Monte Carlo points (default 0)")
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3, help="runs to time (default 3)")
     return p
@@ -172,6 +214,14 @@ def main(argv: list[str] | None = None) -> int:
         return run_montecarlo(args.seed, args.runs, args.budget, args.workers, args.json)
     if args.command == "bench":
         return run_bench(args.repeat)
+    if args.command in ("latex", "plot"):
+        try:
+            if args.command == "latex":
+                return run_latex(args.directory, args.pdf)
+            return run_plot(args.directory, args.seed)
+        except OutputError as error:
+            print(f"whitenoise-verify: error: {error}", file=sys.stderr)
+            return EXIT_USAGE
     symbolic = run_symbolic(as_json=False)
     print()
     montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)

@@ -6,7 +6,7 @@ import sympy as sp
 from sympy import Eq, Rational, log
 
 from ..model import K
-from ..quantities import anisotropy, averaged_mean
+from ..quantities import anisotropy, at_integer_omega, averaged_mean
 from ..verdicts import Claim
 from .notation import split_at_large_omega, COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
 
@@ -65,9 +65,9 @@ CLAIMS = (
         equation="2.1",
         section="2.1",
         statement=Eq(_db(A_r(REAL, 10)), -7),
-        conditions='"0.2 (or -7dB)"',
+        conditions='"0.2 (or -7dB)"; rebuilt at nonzero integer omega (all omega: runs_K10_real)',
         exact=_exact,
-        rebuilt=lambda: Eq(_db(A_r(REAL, 10)), _db(anisotropy("real", 10))),
+        rebuilt=lambda: Eq(_db(A_r(REAL, 10)), _db(sp.factor(at_integer_omega(anisotropy("real", 10))))),
         precision=0.5,
     ),
     Claim(
@@ -84,9 +84,9 @@ CLAIMS = (
         equation="2.1",
         section="2.1",
         statement=Eq(_db(A_r(COMPLEX, 10)), -10),
-        conditions='"0.1 (or -10dB)"',
+        conditions='"0.1 (or -10dB)"; rebuilt at nonzero integer omega (all omega: runs_K10_complex)',
         exact=_exact,
-        rebuilt=lambda: Eq(_db(A_r(COMPLEX, 10)), _db(anisotropy("complex", 10))),
+        rebuilt=lambda: Eq(_db(A_r(COMPLEX, 10)), _db(sp.factor(at_integer_omega(anisotropy("complex", 10))))),
         precision=0.5,
     ),
     _comparison("abstract_same_mean", "abstract", "abstract", Eq(E_P(REAL), E_P(COMPLEX)),

@@ -1,0 +1,88 @@
+"""Writing results: every file atomically (temporary file, then rename), and the PDF build."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+
+class OutputError(Exception):
+    """An output directory or file that cannot be written; reported as one line, exit 2."""
+
+
+def output_directory(path: str) -> Path:
+    """The directory, created if needed, checked writable before any work is done."""
+    directory = Path(path)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = tempfile.NamedTemporaryFile(dir=directory, prefix=".write-test-", delete=True)
+        probe.close()
+    except OSError as error:
+        raise OutputError(f"-o {path!r} is not a writable directory ({error.strerror or error})") from None
+    return directory
+
+
+def _publish(temporary: str, path: Path) -> None:
+    """Give the finished temporary file ordinary permissions and rename it into place."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(temporary, 0o666 & ~umask)
+    os.replace(temporary, path)
+
+
+def write_atomic(path: Path, data: bytes | str) -> Path:
+    """Write to a temporary file beside ``path`` and rename it into place: never half a file."""
+    payload = data.encode() if isinstance(data, str) else data
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
+    try:
+        with os.fdopen(handle, "wb") as out:
+            out.write(payload)
+        _publish(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def save_figure_atomic(figure, path: Path) -> Path:
+    """matplotlib's savefig into a temporary file, then rename."""
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(handle)
+    try:
+        figure.savefig(temporary, dpi=150, bbox_inches="tight")
+        _publish(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def latex_engine() -> list[str] | None:
+    """The command that builds a PDF here: pdflatex, else latexmk, else None."""
+    if shutil.which("pdflatex"):
+        return ["pdflatex", "-halt-on-error", "-interaction=nonstopmode"]
+    if shutil.which("latexmk"):
+        return ["latexmk", "-pdf", "-halt-on-error", "-interaction=nonstopmode"]
+    return None
+
+
+def build_pdf(tex: Path) -> tuple[Path | None, str]:
+    """Compile ``tex`` in a scratch directory and move the PDF beside it; (pdf or None, message)."""
+    engine = latex_engine()
+    if engine is None:
+        return None, ("neither pdflatex nor latexmk is installed, so no PDF was built "
+                      "(Debian: apt-get install texlive-latex-base); the .tex files are written")
+    with tempfile.TemporaryDirectory(prefix="whitenoise-latex-") as scratch:
+        shutil.copy(tex, scratch)
+        done = subprocess.run([*engine, tex.name], cwd=scratch, capture_output=True, text=True)
+        built = Path(scratch) / (tex.stem + ".pdf")
+        if done.returncode != 0 or not built.exists():
+            errors = [line for line in done.stdout.splitlines() if line.startswith("!")]
+            return None, f"{engine[0]} failed on {tex.name}: {errors[0] if errors else 'see its log'}"
+        pdf = write_atomic(tex.with_suffix(".pdf"), built.read_bytes())
+        log = (Path(scratch) / (tex.stem + ".log")).read_text(errors="replace")
+        pages = next((line for line in log.splitlines() if line.startswith("Output written")), "")
+    return pdf, pages
