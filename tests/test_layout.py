@@ -20,8 +20,8 @@ def _imported_modules(path: Path) -> set[str]:
 
 
 def test_derivations_source_imports_only_sympy_and_the_standard_library():
-    allowed = {"sympy", "mpmath", "__future__", "dataclasses", "functools", "itertools", "math", "typing",
-               "numbers", "json", "importlib"}
+    assert "numpy" not in sys.stdlib_module_names
+    allowed = {"sympy", "mpmath", "__future__"} | set(sys.stdlib_module_names)
     for path in (ROOT / "derivations").rglob("*.py"):
         assert _imported_modules(path) <= allowed, path
 
