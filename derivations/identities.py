@@ -182,6 +182,8 @@ def large_N_value(expr: sp.Expr) -> sp.Expr | None:
     expr = sp.sympify(expr).doit()
     if not expr.has(N):
         return expr
+    if expr.has(sp.Sum):
+        return None  # sums over N unspecified samples have no limit to speak of
     log_limit = sp.Integer(0)
     if any(f.args[0].has(N) for f in expr.atoms(sp.log)):
         expr, log_limit = _large_N_logs(expr)
@@ -191,7 +193,10 @@ def large_N_value(expr: sp.Expr) -> sp.Expr | None:
     try:
         num, den = sp.Poly(sp.expand(numerator), N), sp.Poly(sp.expand(denominator), N)
     except sp.PolynomialError:
-        value = sp.limit(expr, N, sp.oo)
+        try:
+            value = sp.limit(expr, N, sp.oo)
+        except NotImplementedError:
+            return None  # undecided: never rounded up to a limit
         return value + log_limit if value.is_finite else None
     if num.is_zero or num.degree() < den.degree():
         return _tidy(log_limit)

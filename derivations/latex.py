@@ -170,7 +170,8 @@ document's expectations with the sum over $n$ samples and the prefactors $1/N$ a
 """
 
 _SECTIONS = {"1": "Using the 1D complex Fourier basis", "2": "Using the 1D real Fourier basis",
-             "2.1": "Multiple experimental runs", "abstract": "The abstract's comparisons"}
+             "2.1": "Multiple experimental runs", "abstract": "The abstract's comparisons",
+             "beyond": "Beyond the document: any orthonormal basis"}
 
 
 def document() -> tuple[str, dict[str, str]]:

@@ -87,11 +87,14 @@ OMEGA_REGIMES: tuple[Regime, ...] = (
     Regime("2 omega a nonzero integer", "exact", _at_residues(2)),
     Regime("omega a nonzero integer", "exact", _at_residues(1)),
     Regime("omega -> oo", "limit", identities.large_omega_value),
+    # Only for statements free of omega: at a fixed non-integer omega every anisotropy tends
+    # to 0 with N, so "N -> oo" alone would make any comparison of anisotropies hold there.
+    Regime("N -> oo", "limit", lambda d: None if d.has(omega) else identities.large_N_value(d)),
     Regime("N -> oo at 2 omega a nonzero integer", "limit", _large_N_at(_at_residues(2)),
-           implied_by=("4 omega a nonzero integer", "2 omega a nonzero integer")),
+           implied_by=("4 omega a nonzero integer", "2 omega a nonzero integer", "N -> oo")),
     Regime("N -> oo at nonzero integer omega", "limit", _large_N_at(_at_residues(1)),
            implied_by=("4 omega a nonzero integer", "2 omega a nonzero integer", "omega a nonzero integer",
-                       "N -> oo at 2 omega a nonzero integer")),
+                       "N -> oo", "N -> oo at 2 omega a nonzero integer")),
 )
 
 # Points at which a failing statement is shown failing (the first where d != 0).

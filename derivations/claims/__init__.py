@@ -5,7 +5,7 @@ from __future__ import annotations
 from functools import cache
 
 from ..verdicts import Claim
-from . import complex_basis, definitions, real_basis, runs
+from . import beyond, complex_basis, definitions, real_basis, runs
 
 
 class DuplicateClaim(ValueError):
@@ -24,13 +24,14 @@ def _registry(*groups: tuple[Claim, ...]) -> tuple[Claim, ...]:
 @cache
 def claims() -> tuple[Claim, ...]:
     """Every claim, in the document's order."""
-    return _in_document_order(_registry(complex_basis.CLAIMS, real_basis.CLAIMS, runs.CLAIMS, definitions.CLAIMS))
+    return _in_document_order(_registry(complex_basis.CLAIMS, real_basis.CLAIMS, runs.CLAIMS, definitions.CLAIMS,
+                                        beyond.CLAIMS))
 
 
 def _equation_key(claim: Claim) -> tuple:
     digits = "".join(ch for ch in claim.equation if ch.isdigit() or ch == ".")
-    sections = {"1": 0, "2": 1, "2.1": 2, "abstract": 3}
-    number = float(digits) if digits and claim.section != "2.1" else 99.0
+    sections = {"1": 0, "2": 1, "2.1": 2, "abstract": 3, "beyond": 4}
+    number = float(digits) if digits and claim.section in ("1", "2") else 99.0
     return (sections[claim.section], number)
 
 
