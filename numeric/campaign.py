@@ -192,7 +192,42 @@ def _control_checks(results_by_n) -> list[Check]:
         exact = _value(exact_expression(quantity, basis), n_samples, omega)
         checks.append(Check("control", name, quantity, basis, n_samples, omega, exact,
                             _value(wrong(), n_samples, omega), float(getattr(result, field)[i]),
-                            _se(float(getattr(result, se_field)[i]), exact), expect="decide"))
+                            _se(float(getattr(result, se_field)[i]), exact), expect="fails"))
+    return checks
+
+
+SPHERE_MODES = tuple((l, m) for l in range(1, 9) for m in sorted({-l, 0, l} | ({-1, 1} if l == 2 else set())))
+SPHERE_N = (2, 16)
+SPHERE_RING = dict(degrees=(1, 2, 3, 4), N=16, K=10, repetitions=1000)
+# The Gaussian value kappa = 3 (what a "generic" basis would give) in place of E Y_10^4 = 9/5.
+SPHERE_CONTROL = dict(l=1, m=0, N=2, kappa=3)
+
+
+def _sphere_checks(seed: int, base_runs: int) -> list[Check]:
+    from .sphere import degree_rings, exact_mean, exact_variance, expected_ring_variance, simulate_modes
+
+    checks = []
+    for n_samples in SPHERE_N:
+        moments = simulate_modes(SPHERE_MODES, n_samples, 4 * base_runs, seed)
+        for i, (l, m) in enumerate(SPHERE_MODES):
+            where = f"Y_{l},{m}"
+            mean, var = exact_mean(n_samples), exact_variance(l, m, n_samples)
+            checks.append(Check("sphere", f"E[P], {where}", "mean", "sphere", n_samples, None, mean, mean,
+                                float(moments.mean[2 * i]), _se(float(moments.mean_se[2 * i]), mean)))
+            checks.append(Check("sphere", f"Var P, {where}", "variance", "sphere", n_samples, None, var, var,
+                                float(moments.variance[2 * i]), _se(float(moments.variance_se[2 * i]), var)))
+            if (l, m, n_samples) == (SPHERE_CONTROL["l"], SPHERE_CONTROL["m"], SPHERE_CONTROL["N"]):
+                wrong = exact_variance(l, m, n_samples, kappa_value=SPHERE_CONTROL["kappa"])
+                checks.append(Check("control", f"Var P of {where} with kappa = 3", "variance", "sphere", n_samples,
+                                    None, var, wrong, float(moments.variance[2 * i]),
+                                    _se(float(moments.variance_se[2 * i]), var), expect="fails"))
+    ring = SPHERE_RING
+    for r in degree_rings(ring["degrees"], ring["N"], ring["K"], ring["repetitions"], seed):
+        expected = expected_ring_variance(r.l, ring["N"], ring["K"])
+        checks.append(Check("sphere", f"degree {r.l}: radial mean", "radial_mean", "sphere", r.N, None, 1.0, 1.0,
+                            r.mean, _se(r.mean_se, 1.0)))
+        checks.append(Check("sphere", f"degree {r.l}: variance over m, K = {r.K}", "ring_variance", "sphere", r.N,
+                            None, expected, expected, r.ring_variance, _se(r.ring_variance_se, expected)))
     return checks
 
 
@@ -249,6 +284,7 @@ def run_campaign(seed: int = 0, base_runs: int = 20000, band_repetitions: int = 
     checks = [c for n in CAMPAIGN_N for c in _point_checks(results_by_n[n], n)]
     checks += _control_checks(results_by_n)
     checks += _band_checks(seed, band_repetitions)
+    checks += _sphere_checks(seed, base_runs)
     z_crit = -NormalDist().inv_cdf(ALPHA / len(checks) / 2)
     checks = holm([_decide(c, z_crit) for c in checks])
     return CampaignResult(tuple(checks), z_crit, seed, base_runs, dict(BAND, repetitions=band_repetitions))

@@ -114,3 +114,31 @@ def figures(seed: int = 0):
     """(name, matplotlib figure) for each figure, drawn in turn."""
     yield "radial-mean-anisotropy", spectrum_figure(seed)
     yield "sufficiently-large-omega", threshold_figure(seed)
+    yield "sphere-per-degree", sphere_figure(seed)
+
+
+def sphere_figure(seed: int = 0, degrees=tuple(range(1, 9)), n_samples: int = 16, runs_k: int = 10,
+                  repetitions: int = 400):
+    """Per degree l: radial mean and anisotropy of K averaged periodograms on the sphere."""
+    from .sphere import degree_rings, expected_ring_variance
+
+    rings = degree_rings(degrees, n_samples, runs_k, repetitions, seed)
+    exact_db = [10 * np.log10(expected_ring_variance(l, n_samples, runs_k)) for l in degrees]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    left.errorbar(degrees, [r.mean for r in rings], yerr=[3 * r.mean_se for r in rings], fmt="o",
+                  label="Monte Carlo (+-3 SE)")
+    left.axhline(1.0, color="gray", ls="--", lw=1, label="exact: 1.0")
+    left.set(xlabel="degree l", ylabel="radial mean over m", title="Sphere: radial mean per degree")
+    db_se = [10 / np.log(10) * 3 * r.ring_variance_se / r.ring_variance for r in rings]
+    right.errorbar(degrees, [10 * np.log10(r.anisotropy) for r in rings], yerr=db_se, fmt="o",
+                   label="Monte Carlo (+-3 SE of the ring variance)")
+    right.plot(degrees, exact_db, "k_", ms=14, mew=2, label="exact (modes' covariances included)")
+    right.axhline(10 * math.log10(0.2), color="gray", ls="--", lw=1, label="-7 dB (general theorem, N -> oo)")
+    right.set(xlabel="degree l", ylabel="anisotropy (dB)", title=f"Sphere: anisotropy per degree, K = {runs_k}")
+    for ax in (left, right):
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.text(0.5, -0.02, f"real spherical harmonics Y_lm, N = {n_samples} uniform points, K = {runs_k}, "
+                         f"{repetitions} repetitions, seed {seed}", ha="center", fontsize=8)
+    fig.tight_layout()
+    return fig

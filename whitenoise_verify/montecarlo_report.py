@@ -36,6 +36,7 @@ _SECTIONS = (
     ("document", "The document's statements (hold where exact, rejected where resolvably false)"),
     ("control", "Negative controls (each must be rejected)"),
     ("band", "Radial mean and anisotropy over a band, as measured in practice"),
+    ("sphere", "The sphere: real spherical harmonics Y_l,m (Var P = 2 - (3 - kappa_lm)/N) and each degree's ring"),
 )
 
 
@@ -56,6 +57,14 @@ def text(result: CampaignResult) -> str:
         se_db = 10 / math.log(10) * c.se / c.estimate
         lines.append(f"  {c.basis:<7} measured {db:.3f} +- {se_db:.3f} dB, exact {10 * math.log10(c.exact):.3f} dB, "
                      f"document {'-10' if c.basis == 'complex' else '-7'} dB")
+    rings = {c.label.split(":")[0]: c for c in result.checks if c.group == "sphere" and "variance over m" in c.label}
+    means = {c.label.split(":")[0]: c for c in result.checks if c.group == "sphere" and "radial mean" in c.label}
+    if rings:
+        lines += ["", "Sphere, per degree (ring of the 2l+1 modes), anisotropy = mean ring variance / mean^2 in dB:"]
+        for degree, c in rings.items():
+            measured = 10 * math.log10(c.estimate / means[degree].estimate ** 2)
+            lines.append(f"  {degree}: measured {measured:.3f} dB, exact {10 * math.log10(c.exact):.3f} dB "
+                         f"(K = 10; the 1D real basis' N -> oo level is -6.99 dB)")
     bad = [c for c in result.checks if not c.ok]
     counts = {e: sum(1 for c in result.checks if c.expect == e) for e in ("holds", "fails", "unresolved")}
     lines += ["", f"{counts['holds']} statements that must hold, {counts['fails']} that must be rejected, "
