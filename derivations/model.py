@@ -79,6 +79,8 @@ def _exponential_rates(expr: sp.Expr) -> dict[sp.Expr, sp.Expr]:
     """Write expr as sum_t c_t exp(-i t x) and return {t: c_t}."""
     rates: dict[sp.Expr, sp.Expr] = {}
     for term in sp.Add.make_args(sp.expand(sp.powsimp(sp.expand(expr.rewrite(sp.exp))))):
+        if term == 0:
+            continue
         coeff, dependent = term.as_independent(x, as_Add=False)
         rate = sp.Integer(0)
         if dependent != 1:

@@ -248,6 +248,36 @@ def _band_checks(seed: int, repetitions: int) -> list[Check]:
     return checks
 
 
+TORUS = dict(N=64, K=10, repetitions=4000, rings=tuple((float(r), 1.0) for r in range(1, 9)))
+
+
+def _torus_checks(seed: int) -> list[Check]:
+    from .torus import RING_BASES, measure_rings
+
+    checks = []
+    for basis in RING_BASES:
+        measured = measure_rings(basis, TORUS["N"], TORUS["K"], TORUS["repetitions"], TORUS["rings"], seed)
+        for m in measured:
+            where = f"ring {m.ring[0]:g} <= |k| < {m.ring[0] + m.ring[1]:g} ({m.size} vectors)"
+            checks.append(Check("torus", f"{where}: radial mean", "radial_mean", basis, m.N, None, 1.0, 1.0,
+                                m.mean, _se(m.mean_se, 1.0)))
+            checks.append(Check("torus", f"{where}: ring variance", "ring_variance", basis, m.N, None,
+                                m.expected_variance, m.expected_variance, m.ring_variance,
+                                _se(m.ring_variance_se, m.expected_variance)))
+        # Control: the smallest ring's variance taken as Var P / K, as if its values were distinct
+        # and uncorrelated (they repeat: P(k) = P(-k), and cos-cos values share their components).
+        first = measured[0]
+        from derivations.torus import omega1, omega2, torus_variance
+
+        single = torus_variance(basis).subs({omega1: 1, omega2: 1, derivations.N: TORUS["N"]})
+        naive = float(single) / TORUS["K"]
+        checks.append(Check("control", f"torus {basis}: ring 1 variance as Var/K (repeats ignored)", "ring_variance",
+                            basis, first.N, None, first.expected_variance, naive, first.ring_variance,
+                            _se(first.ring_variance_se, first.expected_variance),
+                            expect="fails" if basis == "cos-cos" else "decide"))
+    return checks
+
+
 def _decide(check: Check, z_crit: float) -> Check:
     if check.expect != "decide":
         return check
@@ -285,6 +315,7 @@ def run_campaign(seed: int = 0, base_runs: int = 20000, band_repetitions: int = 
     checks += _control_checks(results_by_n)
     checks += _band_checks(seed, band_repetitions)
     checks += _sphere_checks(seed, base_runs)
+    checks += _torus_checks(seed)
     z_crit = -NormalDist().inv_cdf(ALPHA / len(checks) / 2)
     checks = holm([_decide(c, z_crit) for c in checks])
     return CampaignResult(tuple(checks), z_crit, seed, base_runs, dict(BAND, repetitions=band_repetitions))

@@ -37,6 +37,7 @@ _SECTIONS = (
     ("control", "Negative controls (each must be rejected)"),
     ("band", "Radial mean and anisotropy over a band, as measured in practice"),
     ("sphere", "The sphere: real spherical harmonics Y_l,m (Var P = 2 - (3 - kappa_lm)/N) and each degree's ring"),
+    ("torus", "The 2D torus: rings of integer frequency vectors, K = 10 averaged periodograms"),
 )
 
 
@@ -65,6 +66,16 @@ def text(result: CampaignResult) -> str:
             measured = 10 * math.log10(c.estimate / means[degree].estimate ** 2)
             lines.append(f"  {degree}: measured {measured:.3f} dB, exact {10 * math.log10(c.exact):.3f} dB "
                          f"(K = 10; the 1D real basis' N -> oo level is -6.99 dB)")
+    torus = [c for c in result.checks if c.group == "torus" and c.label.endswith("ring variance")]
+    if torus:
+        lines += ["", "Torus, per ring, anisotropy = mean ring variance / mean^2 in dB (document: -10 dB complex, "
+                      "-7 dB real):"]
+        means = {(c.basis, c.label.split(":")[0]): c for c in result.checks
+                 if c.group == "torus" and c.label.endswith("radial mean")}
+        for c in torus:
+            m = means[(c.basis, c.label.split(":")[0])]
+            lines.append(f"  {c.basis:<8} {c.label.split(':')[0]:<34} measured "
+                         f"{10 * math.log10(c.estimate / m.estimate ** 2):.3f} dB, exact {10 * math.log10(c.exact):.3f} dB")
     bad = [c for c in result.checks if not c.ok]
     counts = {e: sum(1 for c in result.checks if c.expect == e) for e in ("holds", "fails", "unresolved")}
     lines += ["", f"{counts['holds']} statements that must hold, {counts['fails']} that must be rejected, "
