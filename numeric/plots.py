@@ -115,6 +115,7 @@ def figures(seed: int = 0):
     yield "radial-mean-anisotropy", spectrum_figure(seed)
     yield "sufficiently-large-omega", threshold_figure(seed)
     yield "sphere-per-degree", sphere_figure(seed)
+    yield "torus-rings", torus_figure(seed)
 
 
 def sphere_figure(seed: int = 0, degrees=tuple(range(1, 9)), n_samples: int = 16, runs_k: int = 10,
@@ -140,5 +141,36 @@ def sphere_figure(seed: int = 0, degrees=tuple(range(1, 9)), n_samples: int = 16
         ax.grid(alpha=0.3)
     fig.text(0.5, -0.02, f"real spherical harmonics Y_lm, N = {n_samples} uniform points, K = {runs_k}, "
                          f"{repetitions} repetitions, seed {seed}", ha="center", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def torus_figure(seed: int = 0, n_samples: int = 64, runs_k: int = 10, repetitions: int = 1000, radius: int = 12):
+    """Per ring of integer frequency vectors on the torus: radial mean and anisotropy, both bases."""
+    from .torus import RING_BASES, measure_rings
+
+    rings = tuple((float(r), 1.0) for r in range(1, radius + 1))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    levels = {"complex": -10.0, "cos-cos": 10 * math.log10(0.2)}
+    for basis, color in zip(RING_BASES, ("tab:blue", "tab:red")):
+        measured = measure_rings(basis, n_samples, runs_k, repetitions, rings, seed)
+        radii = [m.ring[0] for m in measured]
+        left.errorbar(radii, [m.mean for m in measured], yerr=[3 * m.mean_se for m in measured], fmt="o",
+                      color=color, label=f"{basis}: Monte Carlo (+-3 SE)")
+        db = [m.anisotropy_db for m in measured]
+        db_se = [10 / np.log(10) * 3 * m.ring_variance_se / m.ring_variance for m in measured]
+        right.errorbar(radii, db, yerr=db_se, fmt="o", color=color, label=f"{basis}: Monte Carlo (+-3 SE)")
+        right.plot(radii, [10 * np.log10(m.expected_variance) for m in measured], "_", color="k", ms=14, mew=2)
+        right.axhline(levels[basis], color=color, ls="--", lw=1, label=f"document's level {levels[basis]:.0f} dB")
+    right.plot([], [], "k_", ms=14, mew=2, label="exact (repeats and covariances counted)")
+    left.axhline(1.0, color="gray", ls="--", lw=1, label="exact: 1.0")
+    left.set(xlabel="ring: r <= |k| < r + 1", ylabel="radial mean", title="Torus: radial mean per ring")
+    right.set(xlabel="ring: r <= |k| < r + 1", ylabel="anisotropy (dB)", title=f"Torus: anisotropy per ring, K = {runs_k}")
+    for ax in (left, right):
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.text(0.5, -0.02, f"N = {n_samples} uniform points on [0, 1]^2, K = {runs_k} averaged periodograms, "
+                         f"{repetitions} repetitions, seed {seed}; DC excluded, k and -k both in each ring",
+             ha="center", fontsize=8)
     fig.tight_layout()
     return fig

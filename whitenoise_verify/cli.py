@@ -123,6 +123,36 @@ def run_plot(directory: str, seed: int) -> int:
     return EXIT_OK
 
 
+def run_torus_rings(files: list[str], basis: str, rings: int, generate: str | None, n_samples: int,
+                    sets: int, seed: int) -> int:
+    import numpy as np
+
+    from numeric.torus import measure_rings, read_points, white_noise_points, write_points
+
+    from .outputs import output_directory
+
+    if generate is not None:
+        out = output_directory(generate)
+        for i, points in enumerate(white_noise_points(seed, n_samples, sets, tag=1)):
+            write_points(out / f"points-{i:03d}.txt", points)
+        print(f"wrote {sets} white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
+        return EXIT_OK
+    point_sets = [read_points(path) for path in files]
+    sizes = {len(p) for p in point_sets}
+    if len(sizes) != 1:
+        raise InvalidArgument(f"point sets of different sizes {sorted(sizes)}: the K averaged sets must have one N")
+    n = sizes.pop()
+    stacked = np.stack(point_sets)
+    ring_list = tuple((float(r), 1.0) for r in range(1, rings + 1))
+    print(f"{len(files)} point sets of N = {n} on the torus, {basis} basis: radial mean and anisotropy per ring "
+          f"(white noise of the same N and K would give the 'white' column)")
+    for m in measure_rings(basis, n, len(files), 1, ring_list, points=stacked):
+        white = 10 * np.log10(m.expected_variance)
+        print(f"  {m.ring[0]:g} <= |k| < {m.ring[0] + m.ring[1]:g}  ({m.size:3d} vectors)  radial mean {m.mean:8.4f}"
+              f"  anisotropy {m.anisotropy_db:8.3f} dB  white {white:8.3f} dB")
+    return EXIT_OK
+
+
 def run_bench(repeat: int) -> int:
     from .bench import kernel_throughput, peak_memory, symbolic_cold_run
 
@@ -197,6 +227,17 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
+    rings = sub.add_parser("torus-rings", help="radial mean and anisotropy per ring of 2D point sets read from files")
+    rings.add_argument("files", nargs="*", help="point files, one 'x y' point per line; the sets are averaged (K)")
+    rings.add_argument("--basis", choices=("complex", "cos-cos"), default="complex", help="default complex")
+    rings.add_argument("--rings", type=_argument("rings", int, "an integer", _at_least_one("rings")), default=8,
+                       help="rings 1 <= |k| < 2, ..., up to this radius (default 8)")
+    rings.add_argument("--generate", metavar="DIR", help="instead, write white-noise point sets to DIR")
+    rings.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
+                       default=256, help="points per generated set (default 256)")
+    rings.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
+                       help="generated sets (default 10)")
+    rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3, help="runs to time (default 3)")
     return p
@@ -214,13 +255,19 @@ def main(argv: list[str] | None = None) -> int:
         return run_montecarlo(args.seed, args.runs, args.budget, args.workers, args.json)
     if args.command == "bench":
         return run_bench(args.repeat)
-    if args.command in ("latex", "plot"):
+    if args.command in ("latex", "plot", "torus-rings"):
         try:
             if args.command == "latex":
                 return run_latex(args.directory, args.pdf)
-            return run_plot(args.directory, args.seed)
-        except OutputError as error:
-            print(f"whitenoise-verify: error: {error}", file=sys.stderr)
+            if args.command == "plot":
+                return run_plot(args.directory, args.seed)
+            if not args.files and args.generate is None:
+                raise InvalidArgument("torus-rings needs point files, or --generate DIR")
+            return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets,
+                                   args.seed)
+        except (OutputError, InvalidArgument, OSError) as error:
+            message = f"{error.filename}: {error.strerror}" if isinstance(error, OSError) and error.filename else error
+            print(f"whitenoise-verify: error: {message}", file=sys.stderr)
             return EXIT_USAGE
     symbolic = run_symbolic(as_json=False)
     print()
