@@ -5,7 +5,7 @@ from __future__ import annotations
 from functools import cache
 
 from ..verdicts import Claim
-from . import beyond, complex_basis, definitions, real_basis, runs
+from . import beyond, complex_basis, definitions, real_basis, runs, torus
 
 
 class DuplicateClaim(ValueError):
@@ -25,7 +25,7 @@ def _registry(*groups: tuple[Claim, ...]) -> tuple[Claim, ...]:
 def claims() -> tuple[Claim, ...]:
     """Every claim, in the document's order."""
     return _in_document_order(_registry(complex_basis.CLAIMS, real_basis.CLAIMS, runs.CLAIMS, definitions.CLAIMS,
-                                        beyond.CLAIMS))
+                                        beyond.CLAIMS, torus.CLAIMS))
 
 
 def _equation_key(claim: Claim) -> tuple:

@@ -12,7 +12,7 @@ from sympy import Eq, Rational
 from ..general import general_mean_power, general_second_moment, general_variance, kappa
 from ..model import N, one_sample_moment
 from ..verdicts import Claim
-from .notation import A_r, COMPLEX, E_P, E_P2, REAL, Var_P, exact_forms
+from .notation import A_r, COMPLEX, E_P, E_P2, REAL, Var_P, difference, exact_forms
 
 GENERAL_REAL, GENERAL_COMPLEX = sp.Symbol("general real"), sp.Symbol("general complex")
 _KIND = {GENERAL_REAL: "real", GENERAL_COMPLEX: "complex"}
@@ -40,11 +40,6 @@ def _kappa(basis: str) -> sp.Expr:
     return one_sample_moment(basis, 4, 0) if basis == "real" else one_sample_moment(basis, 2, 2)
 
 
-def _difference(statement: sp.Eq) -> sp.Eq:
-    """The exact form of a comparison: lhs - rhs as the closed forms give it."""
-    return Eq(statement.lhs - statement.rhs, sp.factor(sp.expand(_general(statement.lhs) - _general(statement.rhs))))
-
-
 def _claim(id: str, statement: sp.Eq, conditions: str, rebuilt) -> Claim:
     return Claim(id=id, equation="beyond", section="beyond", statement=statement, conditions=conditions,
                  exact=_general, rebuilt=rebuilt)
@@ -65,9 +60,9 @@ CLAIMS = (
            lambda: Eq(A_r(GENERAL_REAL, 10), sp.factor(_general(A_r(GENERAL_REAL, 10))))),
     _claim("general_case_real", Eq(_as_case("real", _kappa("real")), Var_P(REAL)),
            "the document's real basis is the case kappa = E (sqrt 2 cos 2 pi omega x)^4",
-           lambda: _difference(Eq(_as_case("real", _kappa("real")), Var_P(REAL)))),
+           lambda: difference(Eq(_as_case("real", _kappa("real")), Var_P(REAL)), _general)),
     _claim("general_case_complex", Eq(_as_case("complex", _kappa("complex")), Var_P(COMPLEX)),
            "the document's complex basis is the case kappa = E |exp(-2 pi i omega x)|^4 = 1",
-           lambda: _difference(Eq(_as_case("complex", _kappa("complex")), Var_P(COMPLEX)))),
+           lambda: difference(Eq(_as_case("complex", _kappa("complex")), Var_P(COMPLEX)), _general)),
 )
 

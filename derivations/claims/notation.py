@@ -38,6 +38,11 @@ def split_at_large_omega(expr: sp.Expr) -> sp.Expr:
     return sp.Add(limit, sp.factor(sp.expand(expr - limit)), evaluate=False)
 
 
+def difference(statement: sp.Eq, exact: Callable[[sp.Expr], sp.Expr]) -> sp.Eq:
+    """The exact form of a comparison lhs = rhs: lhs - rhs as the closed forms give it."""
+    return sp.Eq(statement.lhs - statement.rhs, sp.factor(sp.expand(exact(statement.lhs) - exact(statement.rhs))))
+
+
 def exact_forms(basis: str | None, moment: str | None = None) -> Callable[[sp.Expr], sp.Expr]:
     """The map that replaces every placeholder in an expression by its exact closed form."""
 

@@ -8,20 +8,14 @@ from sympy import Eq, Rational, log
 from ..model import K
 from ..quantities import anisotropy, at_integer_omega, averaged_mean
 from ..verdicts import Claim
-from .notation import split_at_large_omega, COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
+from .notation import difference, split_at_large_omega, COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
 
 _exact = exact_forms(None)
 
 
-def _difference(statement: sp.Eq) -> sp.Eq:
-    """The exact form of a comparison: lhs - rhs as the closed forms give it."""
-    lhs, rhs = statement.lhs, statement.rhs
-    return Eq(lhs - rhs, sp.factor(sp.expand(_exact(lhs) - _exact(rhs))))
-
-
 def _comparison(id: str, equation: str, section: str, statement: sp.Eq, conditions: str, **kw) -> Claim:
     return Claim(id=id, equation=equation, section=section, statement=statement, conditions=conditions,
-                 exact=_exact, rebuilt=lambda: _difference(statement), **kw)
+                 exact=_exact, rebuilt=lambda: difference(statement, _exact), **kw)
 
 
 def _db(value: sp.Expr) -> sp.Expr:
