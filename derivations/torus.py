@@ -35,7 +35,8 @@ def check_frequency_vector(vector: object) -> tuple:
     except TypeError:
         raise InvalidArgument(f"frequency vector {vector!r} must have 2 components") from None
     if len(items) != 2:
-        raise InvalidArgument(f"frequency vector {vector!r} has {len(items)} components; the torus needs 2")
+        shown = "(" + ", ".join(map(str, items)) + ")"
+        raise InvalidArgument(f"frequency vector {shown} has {len(items)} components; the torus needs 2")
     return items
 
 

@@ -122,3 +122,21 @@ def test_torus_rings_command(tmp_path):
     done = run(str(tmp_path / "bad.txt"))
     assert done.returncode == 2 and "bad.txt:2: 'zero one'" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv,code,needle", [
+    (["sphere", "1", "0"], 0, "kappa = E Y^4 = 9/5"),
+    (["sphere", "0", "0"], 2, "l=0 must be an integer >= 1"),
+    (["sphere", "2", "-3"], 2, "m=-3 must be an integer with |m| <= l = 2"),
+    (["torus", "1", "0", "--N", "64"], 0, "Var P = 0.984375"),
+    (["torus", "1", "2", "3"], 2, "frequency vector (1, 2, 3) has 3 components; the torus needs 2"),
+    (["torus", "0.5"], 2, "has 1 components"),
+    (["torus", "0.3", "inf"], 2, "omega component 'inf' must be a finite"),
+])
+def test_sphere_and_torus_value_commands(argv, code, needle):
+    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], capture_output=True, text=True)
+    assert done.returncode == code
+    out = done.stdout if code == 0 else done.stderr
+    assert needle in out
+    if code:
+        assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr

@@ -153,6 +153,48 @@ def run_torus_rings(files: list[str], basis: str, rings: int, generate: str | No
     return EXIT_OK
 
 
+def run_sphere(l: int, m: int, n_samples: int) -> int:
+    import sympy as sp
+
+    from derivations import N
+    from derivations.general import general_variance, kappa
+    from derivations.sphere import check_degree_order, kappa_lm
+
+    check_degree_order(l, m)
+    k = kappa_lm(l, m)
+    var = general_variance("real").subs(kappa, k)
+    print(f"Y_{l},{m} on the sphere (uniform sampling): kappa = E Y^4 = {k} = {float(k):.12g}")
+    print(f"  E[P] = 1,  Var P = {sp.sstr(sp.factor(var))} = {float(var.subs(N, n_samples)):.12g} at N = {n_samples}")
+    return EXIT_OK
+
+
+def run_torus(vector: list[str], basis: str, n_samples: int) -> int:
+    import mpmath
+    import sympy as sp
+
+    from derivations import N
+    from derivations.torus import check_frequency_vector, omega1, omega2, torus_moments
+
+    w1, w2 = (_finite(v) for v in check_frequency_vector(vector))
+    mean, second = torus_moments(basis)
+    point = {omega1: sp.Float(w1, 30), omega2: sp.Float(w2, 30), N: n_samples}
+    values = [complex(sp.N(e.subs(point), 20)).real for e in (mean, second, second - mean**2)]
+    print(f"torus, {basis} basis, omega = ({w1:g}, {w2:g}), N = {n_samples}: "
+          f"E[P] = {mpmath.nstr(values[0], 12)}, E[P^2] = {mpmath.nstr(values[1], 12)}, "
+          f"Var P = {mpmath.nstr(values[2], 12)}")
+    return EXIT_OK
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidArgument(f"omega component {text!r} is not a number") from None
+    if not (abs(value) < float("inf")):
+        raise InvalidArgument(f"omega component {text!r} must be a finite real number")
+    return value
+
+
 def run_bench(repeat: int) -> int:
     from .bench import kernel_throughput, peak_memory, symbolic_cold_run
 
@@ -227,6 +269,16 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
+    sphere = sub.add_parser("sphere", help="kappa_lm and Var P of a real spherical harmonic, exactly")
+    sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v))
+    sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v))
+    sphere.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
+                        default=16, help="samples (default 16)")
+    torus = sub.add_parser("torus", help="E[P], E[P^2] and Var P on the torus at a real frequency vector")
+    torus.add_argument("omega", nargs="*", help="the frequency vector: two real numbers")
+    torus.add_argument("--basis", choices=("complex", "cos-cos", "cos-sin", "sin-cos", "sin-sin"), default="complex")
+    torus.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
+                       default=16, help="samples (default 16)")
     rings = sub.add_parser("torus-rings", help="radial mean and anisotropy per ring of 2D point sets read from files")
     rings.add_argument("files", nargs="*", help="point files, one 'x y' point per line; the sets are averaged (K)")
     rings.add_argument("--basis", choices=("complex", "cos-cos"), default="complex", help="default complex")
@@ -255,8 +307,12 @@ def main(argv: list[str] | None = None) -> int:
         return run_montecarlo(args.seed, args.runs, args.budget, args.workers, args.json)
     if args.command == "bench":
         return run_bench(args.repeat)
-    if args.command in ("latex", "plot", "torus-rings"):
+    if args.command in ("latex", "plot", "torus-rings", "sphere", "torus"):
         try:
+            if args.command == "sphere":
+                return run_sphere(args.l, args.m, args.n_samples)
+            if args.command == "torus":
+                return run_torus(args.omega, args.basis, args.n_samples)
             if args.command == "latex":
                 return run_latex(args.directory, args.pdf)
             if args.command == "plot":
