@@ -204,7 +204,7 @@ SPHERE_CONTROL = dict(l=1, m=0, N=2, kappa=3)
 
 
 def _sphere_checks(seed: int, base_runs: int) -> list[Check]:
-    from .sphere import degree_rings, exact_mean, exact_variance, expected_ring_variance, simulate_modes
+    from .sphere import degree_rings, exact_mean, exact_variance, simulate_modes
 
     checks = []
     for n_samples in SPHERE_N:
@@ -223,10 +223,10 @@ def _sphere_checks(seed: int, base_runs: int) -> list[Check]:
                                     _se(float(moments.variance_se[2 * i]), var), expect="fails"))
     ring = SPHERE_RING
     for r in degree_rings(ring["degrees"], ring["N"], ring["K"], ring["repetitions"], seed):
-        expected = expected_ring_variance(r.l, ring["N"], ring["K"])
-        checks.append(Check("sphere", f"degree {r.l}: radial mean", "radial_mean", "sphere", r.N, None, 1.0, 1.0,
+        expected = r.expected_variance
+        checks.append(Check("sphere", f"{r.label}: radial mean", "radial_mean", "sphere", r.N, None, 1.0, 1.0,
                             r.mean, _se(r.mean_se, 1.0)))
-        checks.append(Check("sphere", f"degree {r.l}: variance over m, K = {r.K}", "ring_variance", "sphere", r.N,
+        checks.append(Check("sphere", f"{r.label}: variance over m, K = {r.K}", "ring_variance", "sphere", r.N,
                             None, expected, expected, r.ring_variance, _se(r.ring_variance_se, expected)))
     return checks
 
@@ -258,7 +258,7 @@ def _torus_checks(seed: int) -> list[Check]:
     for basis in RING_BASES:
         measured = measure_rings(basis, TORUS["N"], TORUS["K"], TORUS["repetitions"], TORUS["rings"], seed)
         for m in measured:
-            where = f"ring {m.ring[0]:g} <= |k| < {m.ring[0] + m.ring[1]:g} ({m.size} vectors)"
+            where = f"ring {m.label} ({m.size} vectors)"
             checks.append(Check("torus", f"{where}: radial mean", "radial_mean", basis, m.N, None, 1.0, 1.0,
                                 m.mean, _se(m.mean_se, 1.0)))
             checks.append(Check("torus", f"{where}: ring variance", "ring_variance", basis, m.N, None,

@@ -121,17 +121,17 @@ def figures(seed: int = 0):
 def sphere_figure(seed: int = 0, degrees=tuple(range(1, 9)), n_samples: int = 16, runs_k: int = 10,
                   repetitions: int = 400):
     """Per degree l: radial mean and anisotropy of K averaged periodograms on the sphere."""
-    from .sphere import degree_rings, expected_ring_variance
+    from .sphere import degree_rings
 
     rings = degree_rings(degrees, n_samples, runs_k, repetitions, seed)
-    exact_db = [10 * np.log10(expected_ring_variance(l, n_samples, runs_k)) for l in degrees]
+    exact_db = [10 * np.log10(r.expected_variance) for r in rings]
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     left.errorbar(degrees, [r.mean for r in rings], yerr=[3 * r.mean_se for r in rings], fmt="o",
                   label="Monte Carlo (+-3 SE)")
     left.axhline(1.0, color="gray", ls="--", lw=1, label="exact: 1.0")
     left.set(xlabel="degree l", ylabel="radial mean over m", title="Sphere: radial mean per degree")
     db_se = [10 / np.log(10) * 3 * r.ring_variance_se / r.ring_variance for r in rings]
-    right.errorbar(degrees, [10 * np.log10(r.anisotropy) for r in rings], yerr=db_se, fmt="o",
+    right.errorbar(degrees, [r.anisotropy_db for r in rings], yerr=db_se, fmt="o",
                    label="Monte Carlo (+-3 SE of the ring variance)")
     right.plot(degrees, exact_db, "k_", ms=14, mew=2, label="exact (modes' covariances included)")
     right.axhline(10 * math.log10(0.2), color="gray", ls="--", lw=1, label="-7 dB (general theorem, N -> oo)")
@@ -154,7 +154,7 @@ def torus_figure(seed: int = 0, n_samples: int = 64, runs_k: int = 10, repetitio
     levels = {"complex": -10.0, "cos-cos": 10 * math.log10(0.2)}
     for basis, color in zip(RING_BASES, ("tab:blue", "tab:red")):
         measured = measure_rings(basis, n_samples, runs_k, repetitions, rings, seed)
-        radii = [m.ring[0] for m in measured]
+        radii = [r for r, _ in rings]
         left.errorbar(radii, [m.mean for m in measured], yerr=[3 * m.mean_se for m in measured], fmt="o",
                       color=color, label=f"{basis}: Monte Carlo (+-3 SE)")
         db = [m.anisotropy_db for m in measured]

@@ -8,7 +8,6 @@ the sense of the paper (eigenfunctions instead of Fourier modes).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
@@ -19,6 +18,7 @@ from derivations.sphere import check_degree_order, cross_fourth_moment, harmonic
 
 from . import validation
 from .estimators import Moments, merge_all
+from .rings import Ring, expected_unbiased_variance, measure
 
 _BLOCK = 4096
 
@@ -75,25 +75,6 @@ def exact_variance(l: int, m: int, n_samples: int, kappa_value: sp.Expr | None =
     return float(general_variance("real").subs({kappa: value, N: n_samples}))
 
 
-@dataclass(frozen=True)
-class DegreeRing:
-    """Radial mean and unbiased variance over the 2l+1 modes of degree l, of K averaged periodograms."""
-
-    l: int
-    N: int
-    K: int
-    repetitions: int
-    mean: float
-    mean_se: float
-    ring_variance: float
-    ring_variance_se: float
-
-    @property
-    def anisotropy(self) -> float:
-        """Ratio of the averages: ring variance over squared radial mean."""
-        return self.ring_variance / self.mean**2
-
-
 def expected_ring_variance(l: int, n_samples: int, runs_k: int) -> float:
     """E of the unbiased variance over the 2l+1 modes of degree l, from the exact covariances.
 
@@ -103,16 +84,14 @@ def expected_ring_variance(l: int, n_samples: int, runs_k: int) -> float:
     """
     from derivations import N
 
-    orders = range(-l, l + 1)
-    n = len(orders)
-    cov = general_covariance().subs({rho: 0, N: n_samples})
-    variances = [exact_variance(l, m, n_samples) for m in orders]
-    total = sum(variances[i] if a == b else float(cov.subs(cross, cross_fourth_moment(l, a, b)))
-                for i, a in enumerate(orders) for b in orders)
-    return (sum(variances) - total / n) / (n - 1) / runs_k
+    orders = list(range(-l, l + 1))
+    pair = general_covariance().subs({rho: 0, N: n_samples})
+    cov = np.array([[exact_variance(l, a, n_samples) if a == b else float(pair.subs(cross, cross_fourth_moment(l, a, b)))
+                     for b in orders] for a in orders])
+    return expected_unbiased_variance(cov / runs_k)
 
 
-def degree_rings(degrees, n_samples: int, runs_k: int, repetitions: int, seed: int = 0) -> list[DegreeRing]:
+def degree_rings(degrees, n_samples: int, runs_k: int, repetitions: int, seed: int = 0) -> list[Ring]:
     modes = [(l, m) for l in degrees for m in range(-l, l + 1)]
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(4, n_samples, runs_k))))
     u = rng.random((2, repetitions * runs_k, n_samples))
@@ -122,9 +101,5 @@ def degree_rings(degrees, n_samples: int, runs_k: int, repetitions: int, seed: i
     for l in degrees:
         values = averaged[:, start:start + 2 * l + 1]
         start += 2 * l + 1
-        means, variances = values.mean(axis=1), values.var(axis=1, ddof=1)
-        root = np.sqrt(repetitions)
-        rings.append(DegreeRing(l, n_samples, runs_k, repetitions, float(means.mean()),
-                                float(means.std(ddof=1) / root), float(variances.mean()),
-                                float(variances.std(ddof=1) / root)))
+        rings.append(measure(f"degree {l}", values, n_samples, runs_k, expected_ring_variance(l, n_samples, runs_k)))
     return rings

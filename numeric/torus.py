@@ -9,7 +9,6 @@ exact expectation of the ring variance counts those repeats and every covariance
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +20,7 @@ from derivations.general import cross, general_covariance, rho
 from derivations.torus import check_torus_basis, complex_pair_covariance, pair_moments
 
 from . import validation
+from .rings import Ring, expected_unbiased_variance, measure
 
 RING_BASES = ("complex", "cos-cos")
 
@@ -112,31 +112,11 @@ def expected_ring_variance(basis: str, vectors: list[tuple[int, int]], n_samples
             for j, b in enumerate(vectors[i:], start=i):
                 r, c = pair_moments(basis, a, b)
                 cov[i, j] = cov[j, i] = general(float(r), float(c))
-    cov /= runs_k
-    return float((np.trace(cov) - cov.sum() / n) / (n - 1))
-
-
-@dataclass(frozen=True)
-class RingMeasurement:
-    basis: str
-    ring: tuple[float, float]
-    size: int
-    N: int
-    K: int
-    repetitions: int
-    mean: float
-    mean_se: float
-    ring_variance: float
-    ring_variance_se: float
-    expected_variance: float
-
-    @property
-    def anisotropy_db(self) -> float:
-        return float(10 * np.log10(self.ring_variance / self.mean**2))
+    return expected_unbiased_variance(cov / runs_k)
 
 
 def measure_rings(basis: str, n_samples: int, runs_k: int, repetitions: int, rings, seed: int = 0,
-                  points: np.ndarray | None = None) -> list[RingMeasurement]:
+                  points: np.ndarray | None = None) -> list[Ring]:
     """Radial mean and ring variance per ring, over ``repetitions`` sets of K point sets (or given points)."""
     n_samples = validation.check_samples_count(n_samples)
     k_max = int(np.ceil(max(r + w for r, w in rings)))
@@ -149,10 +129,6 @@ def measure_rings(basis: str, n_samples: int, runs_k: int, repetitions: int, rin
     for (r, w), vectors in zip(rings, vector_sets):
         values = p[:, start:start + len(vectors)]
         start += len(vectors)
-        means, variances = values.mean(axis=1), values.var(axis=1, ddof=1)
-        root = np.sqrt(repetitions)
-        se = lambda a: float(a.std(ddof=1) / root) if repetitions > 1 else float("nan")  # noqa: E731
-        out.append(RingMeasurement(basis, (r, w), len(vectors), n_samples, runs_k, repetitions,
-                                   float(means.mean()), se(means), float(variances.mean()), se(variances),
-                                   expected_ring_variance(basis, vectors, n_samples, runs_k)))
+        out.append(measure(f"{r:g} <= |k| < {r + w:g}", values, n_samples, runs_k,
+                           expected_ring_variance(basis, vectors, n_samples, runs_k)))
     return out

@@ -148,7 +148,7 @@ def run_torus_rings(files: list[str], basis: str, rings: int, generate: str | No
           f"(white noise of the same N and K would give the 'white' column)")
     for m in measure_rings(basis, n, len(files), 1, ring_list, points=stacked):
         white = 10 * np.log10(m.expected_variance)
-        print(f"  {m.ring[0]:g} <= |k| < {m.ring[0] + m.ring[1]:g}  ({m.size:3d} vectors)  radial mean {m.mean:8.4f}"
+        print(f"  {m.label}  ({m.size:3d} vectors)  radial mean {m.mean:8.4f}"
               f"  anisotropy {m.anisotropy_db:8.3f} dB  white {white:8.3f} dB")
     return EXIT_OK
 
