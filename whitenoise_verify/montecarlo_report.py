@@ -12,7 +12,7 @@ _OUTCOME = {
     ("fails", True): "rejected, as it must be",
     ("fails", False): "NOT REJECTED",
     ("unresolved", False): "unresolved (too close to resolve)",
-    ("unresolved", True): "rejected (unresolved expected)",
+    ("unresolved", True): "rejected (more than was required)",
 }
 
 
@@ -20,15 +20,24 @@ def outcome(check: Check) -> str:
     return _OUTCOME[(check.expect, check.rejected)]
 
 
+_ZERO = 1e-30  # exact values this small are float64 images of an exact 0 (e.g. sinc(pi k) at k = 1000.0)
+
+
 def _g(value: float | None) -> str:
-    return "-" if value is None else f"{value:.6g}"
+    return "-" if value is None else "0" if abs(value) < _ZERO else f"{value:.6g}"
+
+
+def _resolves(c: Check, z_crit: float) -> str:
+    if abs(c.exact) < _ZERO:
+        return f"resolves +-{z_crit * c.se:.2g}"
+    return f"resolves {100 * c.resolution(z_crit):.2g}%"
 
 
 def _row(c: Check, z_crit: float) -> str:
     where = f"{c.basis:<7} {c.N:>5} {_g(c.omega):>8}"
-    tested = "" if c.tested == c.exact else f"  tested {c.tested:.6g}"
-    return (f"  {c.label:<34} {where}  exact {c.exact:<12.6g} est {c.estimate:.6g} +- {c.se:.2g}"
-            f"  z {c.z:+8.2f}  resolves {100 * c.resolution(z_crit):.2g}%{tested}  {outcome(c)}")
+    tested = "" if c.tested == c.exact else f"  tested {_g(c.tested)}"
+    return (f"  {c.label:<34} {where}  exact {_g(c.exact):<12} est {c.estimate:.6g} +- {c.se:.2g}"
+            f"  z {c.z:+8.2f}  {_resolves(c, z_crit)}{tested}  {outcome(c)}")
 
 
 _SECTIONS = (
