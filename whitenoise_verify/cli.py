@@ -291,41 +291,46 @@ def parser() -> argparse.ArgumentParser:
                        help="generated sets (default 10)")
     rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
     bench = sub.add_parser("bench", help="measure the speed goals")
-    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3, help="runs to time (default 3)")
+    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3,
+                       help="runs to time (default 3)")
     return p
+
+
+def _run_torus_rings(args) -> int:
+    if not args.files and args.generate is None:
+        raise InvalidArgument("torus-rings needs point files, or --generate DIR")
+    return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets, args.seed)
+
+
+def run_everything() -> int:
+    symbolic = run_symbolic(as_json=False)
+    print()
+    montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)
+    return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
+
+
+_COMMANDS = {
+    "symbolic": lambda a: run_symbolic(a.json),
+    "montecarlo": lambda a: run_montecarlo(a.seed, a.runs, a.budget, a.workers, a.json),
+    "latex": lambda a: run_latex(a.directory, a.pdf),
+    "plot": lambda a: run_plot(a.directory, a.seed),
+    "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),
+    "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
+    "torus-rings": _run_torus_rings,
+    "bench": lambda a: run_bench(a.repeat),
+    None: lambda a: run_everything(),
+}
 
 
 def main(argv: list[str] | None = None) -> int:
     try:
         args = parser().parse_args(argv)
-    except UsageError as error:
+        return _COMMANDS[args.command](args)
+    except (UsageError, OutputError, InvalidArgument) as error:
         print(f"whitenoise-verify: error: {error}", file=sys.stderr)
         return EXIT_USAGE
-    if args.command == "symbolic":
-        return run_symbolic(args.json)
-    if args.command == "montecarlo":
-        return run_montecarlo(args.seed, args.runs, args.budget, args.workers, args.json)
-    if args.command == "bench":
-        return run_bench(args.repeat)
-    if args.command in ("latex", "plot", "torus-rings", "sphere", "torus"):
-        try:
-            if args.command == "sphere":
-                return run_sphere(args.l, args.m, args.n_samples)
-            if args.command == "torus":
-                return run_torus(args.omega, args.basis, args.n_samples)
-            if args.command == "latex":
-                return run_latex(args.directory, args.pdf)
-            if args.command == "plot":
-                return run_plot(args.directory, args.seed)
-            if not args.files and args.generate is None:
-                raise InvalidArgument("torus-rings needs point files, or --generate DIR")
-            return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets,
-                                   args.seed)
-        except (OutputError, InvalidArgument, OSError) as error:
-            message = f"{error.filename}: {error.strerror}" if isinstance(error, OSError) and error.filename else error
-            print(f"whitenoise-verify: error: {message}", file=sys.stderr)
-            return EXIT_USAGE
-    symbolic = run_symbolic(as_json=False)
-    print()
-    montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)
-    return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
+    except OSError as error:  # a point file named on the command line that cannot be read
+        if error.filename is None:
+            raise
+        print(f"whitenoise-verify: error: {error.filename}: {error.strerror}", file=sys.stderr)
+        return EXIT_USAGE
