@@ -52,11 +52,15 @@ def latex(expr: sp.Expr) -> str:
 
 
 def abbreviate(expr: sp.Expr) -> sp.Expr:
-    """sinc(k pi omega) -> s_k: the closed forms are polynomials in these."""
+    """sinc(k pi omega) -> s_k (and sinc(k pi omega_i) -> s_k^(i) on the torus)."""
+    from .torus import omega1, omega2
 
     def short(arg):
-        k = sp.cancel(arg / (sp.pi * omega))
-        return sp.Symbol(f"s_{k}") if k.is_Integer and k > 0 else sp.sinc(arg)
+        for frequency, mark in ((omega, ""), (omega1, "^{(1)}"), (omega2, "^{(2)}")):
+            k = sp.cancel(arg / (sp.pi * frequency))
+            if k.is_Integer and k > 0:
+                return sp.Symbol(f"s_{{{k}}}{mark}")
+        return sp.sinc(arg)
 
     return sp.sympify(expr).replace(sp.sinc, short)
 
@@ -165,7 +169,8 @@ in its own order. Each equation is shown as printed, numbered as in the document
 exactly by SymPy (residual terms included, valid for every real $\omega$ and every $N \geq 1$),
 with the verdict of the check and its reason. Every formula is typeset by \texttt{sympy.latex}
 from the expressions the checks use. We write $s_k = \operatorname{sinc}(k\pi\omega)
-= \sin(k\pi\omega)/(k\pi\omega)$, with $s_k = 1$ at $\omega = 0$; $R_m^n$ and $S_m^n$ are the
+= \sin(k\pi\omega)/(k\pi\omega)$, with $s_k = 1$ at $\omega = 0$ (on the torus
+$s_k^{(i)} = \operatorname{sinc}(k\pi\omega_i)$); $R_m^n$ and $S_m^n$ are the
 document's expectations with the sum over $n$ samples and the prefactors $1/N$ and $1/N^2$ kept.
 """
 
