@@ -41,14 +41,16 @@ def _lower_indices(order: Order) -> list[Order]:
     return sorted((idx for idx in indices if idx != order), key=lambda idx: (sum(idx), idx))
 
 
+def step_coefficient(order: Order, idx: Order, term_moment: OneTermMoment) -> sp.Expr:
+    """The coefficient of E[G^idx] in E[(G + f)^order]: binom(order, idx) E[f^(order - idx)]."""
+    multiplicity = math.prod(math.comb(a, i) for a, i in zip(order, idx))
+    return multiplicity * term_moment(tuple(a - i for a, i in zip(order, idx)))
+
+
 def moment_step(order: Order, term_moment: OneTermMoment, lower: Callable[[Order], sp.Expr]) -> sp.Expr:
     """E[(G + f)^order] - E[G^order], with E[G^idx] supplied by ``lower(idx)``."""
-    total = sp.Integer(0)
-    for idx in _lower_indices(order):
-        multiplicity = math.prod(math.comb(a, i) for a, i in zip(order, idx))
-        rest = tuple(a - i for a, i in zip(order, idx))
-        total += multiplicity * term_moment(rest) * lower(idx)
-    return total
+    return sum((step_coefficient(order, idx, term_moment) * lower(idx) for idx in _lower_indices(order)),
+               sp.Integer(0))
 
 
 def moments_of_sum(order: Order, term_moment: OneTermMoment, count: sp.Symbol = n) -> dict[Order, sp.Expr]:
@@ -145,9 +147,7 @@ def document_step(basis: str, moment: str) -> DocumentStep:
     constant = large_omega_limit(mu(order))
     r_coefficient = sp.Integer(0)
     if moment == "S":
-        multiplicity = math.prod(math.comb(a, i) for a, i in zip(order, r_order))
-        rest = tuple(a - i for a, i in zip(order, r_order))
-        r_coefficient = large_omega_limit(multiplicity * mu(rest))
+        r_coefficient = large_omega_limit(step_coefficient(order, r_order, mu))
     r_previous = partial_moment(basis, "R").subs(n, n - 1)
     residual = step - constant / scale - r_coefficient / N * r_previous
     return DocumentStep(basis, moment, constant, r_coefficient, sp.expand(residual))

@@ -4,12 +4,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import N, omega
+from derivations import N
 from derivations.expansion import pattern_partial
 from derivations.general import (
     cross, general_covariance, general_mean_power, general_second_moment, general_variance, kappa, rho,
 )
-from derivations.identities import vanishes_off_zero
 from derivations.sphere import check_degree_order, cross_fourth_moment, harmonic, kappa_lm, phi, sphere_expect, t
 from numeric.sphere import (
     degree_rings, exact_variance, expected_ring_variance, harmonic_values, simulate_modes,
