@@ -23,7 +23,8 @@ from derivations import BASES, document_step
 
 from . import validation
 from .estimators import Moments, merge_all
-from .kernels import fractional_turns
+from .kernels import _rows_per_chunk, fractional_turns
+from .streams import stream
 
 # Per-run columns, per frequency, in this order.
 COLUMNS = ("P", "P2", "step_R", "step_S")
@@ -37,8 +38,7 @@ def block_runs(n_samples: int) -> int:
 
 
 def block_samples(seed: int, n_samples: int, block: int, size: int) -> np.ndarray:
-    sequence = np.random.SeedSequence(seed, spawn_key=(n_samples, block))
-    return np.random.Generator(np.random.PCG64(sequence)).random((size, n_samples))
+    return stream(seed, n_samples, block).random((size, n_samples))
 
 
 @cache
@@ -64,7 +64,7 @@ def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, se
     """One block of runs reduced to moments of every column, for each basis."""
     samples = block_samples(seed, n_samples, block, size)
     out = {}
-    rows = max(1, (16 << 20) // max(1, n_samples * omegas.size * 8))
+    rows = _rows_per_chunk(n_samples, omegas.size, bytes_per_value=32)
     parts: dict[str, list[np.ndarray]] = {b: [] for b in bases}
     for start in range(0, size, rows):
         chunk = samples[start:start + rows]

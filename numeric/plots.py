@@ -21,6 +21,7 @@ from derivations import N, omega  # noqa: E402
 
 from .kernels import periodogram  # noqa: E402
 from .montecarlo import monte_carlo  # noqa: E402
+from .streams import stream  # noqa: E402
 
 SPECTRUM = dict(N=64, repetitions=400, omega_max=12.0, step=0.125)
 RUN_COUNTS = (1, 10)
@@ -36,7 +37,7 @@ def _curve(expr: sp.Expr, n_samples: int):
 def _spectrum_points(basis: str, runs_k: int, omegas: np.ndarray, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """Radial mean and anisotropy at each omega over repetitions of K averaged periodograms."""
     n, reps = SPECTRUM["N"], SPECTRUM["repetitions"]
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(2, n, runs_k))))
+    rng = stream(seed, 2, n, runs_k)
     averaged = periodogram(basis, rng.random((reps * runs_k, n)), omegas).reshape(reps, runs_k, -1).mean(axis=1)
     mean = averaged.mean(axis=0)
     return mean, averaged.var(axis=0, ddof=1) / mean**2

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import validation
 from .kernels import grid_sums
+from .streams import stream
 
 
 @dataclass(frozen=True)
@@ -67,5 +68,4 @@ def band_measurements(bases, n_samples: int, runs_k: int, k_low: int, k_high: in
 
 def _point_sets(seed: int, n_samples: int, repetition: int, runs_k: int) -> np.ndarray:
     # A spawn key of its own (tagged 1) keeps these point sets apart from montecarlo's blocks.
-    sequence = np.random.SeedSequence(seed, spawn_key=(1, n_samples, repetition))
-    return np.random.Generator(np.random.PCG64(sequence)).random((runs_k, n_samples))
+    return stream(seed, 1, n_samples, repetition).random((runs_k, n_samples))

@@ -18,6 +18,7 @@ from derivations.sphere import check_degree_order, cross_fourth_moment, harmonic
 
 from . import validation
 from .estimators import Moments, merge_all
+from .streams import stream
 from .rings import Ring, expected_unbiased_variance, measure
 
 _BLOCK = 4096
@@ -35,7 +36,7 @@ def harmonic_values(l: int, m: int, cos_theta: np.ndarray, azimuth: np.ndarray) 
 
 
 def sphere_points(seed: int, n_samples: int, block: int, size: int) -> tuple[np.ndarray, np.ndarray]:
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(3, n_samples, block))))
+    rng = stream(seed, 3, n_samples, block)
     u = rng.random((2, size, n_samples))
     return 2.0 * u[0] - 1.0, 2.0 * np.pi * u[1]
 
@@ -93,7 +94,7 @@ def expected_ring_variance(l: int, n_samples: int, runs_k: int) -> float:
 
 def degree_rings(degrees, n_samples: int, runs_k: int, repetitions: int, seed: int = 0) -> list[Ring]:
     modes = [(l, m) for l in degrees for m in range(-l, l + 1)]
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(4, n_samples, runs_k))))
+    rng = stream(seed, 4, n_samples, runs_k)
     u = rng.random((2, repetitions * runs_k, n_samples))
     p = _periodograms(modes, 2.0 * u[0] - 1.0, 2.0 * np.pi * u[1])
     averaged = p.reshape(repetitions, runs_k, -1).mean(axis=1)

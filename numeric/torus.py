@@ -20,6 +20,7 @@ from derivations.general import cross, general_covariance, rho
 from derivations.torus import check_torus_basis, complex_pair_covariance, pair_moments
 
 from . import validation
+from .streams import stream
 from .rings import Ring, expected_unbiased_variance, measure
 
 RING_BASES = ("complex", "cos-cos")
@@ -27,8 +28,7 @@ RING_BASES = ("complex", "cos-cos")
 
 def white_noise_points(seed: int, n_samples: int, sets: int, tag: int = 0) -> np.ndarray:
     """``sets`` point sets of N uniform points on [0, 1)^2: shape (sets, N, 2)."""
-    sequence = np.random.SeedSequence(seed, spawn_key=(5, n_samples, tag))
-    return np.random.Generator(np.random.PCG64(sequence)).random((sets, n_samples, 2))
+    return stream(seed, 5, n_samples, tag).random((sets, n_samples, 2))
 
 
 def write_points(path: Path, points: np.ndarray) -> None:

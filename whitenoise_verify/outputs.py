@@ -33,31 +33,28 @@ def _publish(temporary: str, path: Path) -> None:
     os.replace(temporary, path)
 
 
-def write_atomic(path: Path, data: bytes | str) -> Path:
-    """Write to a temporary file beside ``path`` and rename it into place: never half a file."""
-    payload = data.encode() if isinstance(data, str) else data
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
+def _atomic(path: Path, write, suffix: str) -> Path:
+    """Let ``write`` fill a temporary file beside ``path``, then rename it in: never half a file."""
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    os.close(handle)
     try:
-        with os.fdopen(handle, "wb") as out:
-            out.write(payload)
+        write(temporary)
         _publish(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_atomic(path: Path, data: bytes | str) -> Path:
+    """Write ``data`` to ``path`` atomically."""
+    payload = data.encode() if isinstance(data, str) else data
+    return _atomic(path, lambda temporary: Path(temporary).write_bytes(payload), ".part")
 
 
 def save_figure_atomic(figure, path: Path) -> Path:
-    """matplotlib's savefig into a temporary file, then rename."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(handle)
-    try:
-        figure.savefig(temporary, dpi=150, bbox_inches="tight")
-        _publish(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+    """matplotlib's savefig, atomically (the temporary keeps the suffix savefig reads the format from)."""
+    return _atomic(path, lambda temporary: figure.savefig(temporary, dpi=150, bbox_inches="tight"), path.suffix)
 
 
 def latex_engine() -> list[str] | None:

@@ -1,0 +1,16 @@
+"""Seeded random streams: one ``Generator`` per purpose, keyed by a ``SeedSequence`` spawn key.
+
+Every Monte Carlo stream of the project comes from here, so a result records the seed
+and key that reproduce it and two purposes never share a stream.  Keys in use:
+(N, block) Monte Carlo blocks; (1, N, repetition) band point sets; (2, N, K) spectrum
+figure; (3, N, block) sphere blocks; (4, N, K) sphere degree rings; (5, N, tag) torus
+point sets.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def stream(seed: int, *key: int) -> np.random.Generator:
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=key)))
