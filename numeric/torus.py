@@ -33,7 +33,7 @@ def white_noise_points(seed: int, n_samples: int, sets: int, tag: int = 0) -> np
 
 def write_points(path: Path, points: np.ndarray) -> None:
     """One point per line, 'x y' with 17 significant digits (round-trips float64)."""
-    from whitenoise_verify.outputs import write_atomic  # noqa: PLC0415  (the writer lives with the CLI)
+    from whitenoise_io.files import write_atomic
 
     write_atomic(Path(path), "".join(f"{x:.17g} {y:.17g}\n" for x, y in points))
 

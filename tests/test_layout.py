@@ -30,3 +30,13 @@ def test_importing_derivations_does_not_load_numeric_or_numpy():
     code = "import sys, derivations; derivations.claims(); print(sorted(m for m in ('numeric', 'numpy') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_numeric_never_imports_the_command_line_package():
+    for path in (ROOT / "numeric").rglob("*.py"):
+        assert "whitenoise_verify" not in _imported_modules(path), path
+
+
+def test_whitenoise_io_is_standard_library_only():
+    for path in (ROOT / "whitenoise_io").rglob("*.py"):
+        assert _imported_modules(path) <= set(sys.stdlib_module_names) | {"__future__"}, path
