@@ -1,9 +1,11 @@
-"""The one generic checker: a claim goes in, a verdict with its reason comes out.
+"""The one generic checker: a claim goes in, a verdict with its reason and exact set comes out.
 
 A claim's printed statement lhs = rhs becomes d = lhs - rhs once its placeholders
 (R_m^n, S_m^n, E[P], ...) are replaced by the exact closed forms.  The checker then
-asks, broadest first, under which condition d vanishes identically, and in which
-limit it tends to zero; the first answer that holds is the verdict.
+computes, from d itself, the set of frequencies where d vanishes identically in N
+(``zeros.zero_set``), the set where it tends to 0 as N -> oo, and whether it tends to
+0 as omega -> oo; the verdict follows from those sets and from the domain the document
+states for the claim, if it states one.
 """
 
 from __future__ import annotations
@@ -12,10 +14,9 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Callable
 
-import mpmath
 import sympy as sp
 
-from . import identities
+from . import identities, sets, zeros
 from .model import K, N, omega, x
 
 EXACT = "exact"
@@ -25,77 +26,21 @@ ROUNDED = "rounded"
 FALSE = "false as written"
 VERDICTS = (EXACT, EXACT_UNDER_CONDITION, ASYMPTOTIC, ROUNDED, FALSE)
 
+OMEGA_TO_INFINITY = "omega -> oo"
+"""A stated domain: the document's "for a sufficiently large omega"."""
+
 
 @dataclass(frozen=True)
-class Regime:
-    """A condition or limit under which a difference d may vanish.
+class Case:
+    """A claim-specific alternative and the expressions that must all vanish for it to hold.
 
-    ``reduce`` returns the expressions that must all vanish (exact regimes), or the
-    limit value of d, None when it does not exist (limit regimes).
+    For statements whose variables are not frequencies (Eq. 13's indices m, n) or that
+    are checked by a computation of their own (Eq. 4's N-fold integral).
     """
 
-    condition: str
-    kind: str  # "exact" or "limit"
-    reduce: Callable[[sp.Expr], object]
-    generic: bool = False  # an exact regime that includes non-integer omega: no limit is news then
-    implied_by: tuple[str, ...] = ()  # exact regimes that make this limit regime no news
+    alternative: sets.Alternative
+    reduce: Callable[[sp.Expr], list[sp.Expr]]
 
-
-_k = sp.Symbol("k", integer=True, nonzero=True)
-_j = sp.Symbol("j", integer=True)
-
-
-def _at_residues(denominator: int) -> Callable[[sp.Expr], list[sp.Expr]]:
-    """d at omega = j + r/denominator for every residue r, and at omega = k != 0 for r = 0.
-
-    Each residue class is substituted on its own: SymPy 1.14 evaluates sinc(pi k/2) for
-    an integer k as if k were odd, so omega = k/2 in one piece would give wrong zeros.
-    """
-
-    def reduce(d: sp.Expr) -> list[sp.Expr]:
-        cases = [d.subs(omega, _k)]
-        cases += [d.subs(omega, _j + sp.Rational(r, denominator)) for r in range(1, denominator)]
-        return cases
-
-    return reduce
-
-
-def _large_N_at(substitute: Callable[[sp.Expr], list[sp.Expr]]) -> Callable[[sp.Expr], object]:
-    """The common limit N -> oo of d over every case of ``substitute``, None if there is none."""
-
-    def reduce(d: sp.Expr) -> object:
-        cases = substitute(d)
-        # Cheap screen: cases whose values at N = 10^12 differ by more than 1e-6 cannot
-        # share a limit (our expressions converge like a power of 1/N).
-        far = [identities.sample_value(case, {N: sp.Integer(10) ** 12}) for case in cases]
-        if any(v is None for v in far) or max(far) - min(far) > 1e-6:
-            return None
-        values = []
-        for case in cases:
-            values.append(identities.large_N_value(case))
-            if values[-1] is None or values[-1] != values[0]:
-                return None
-        return values[0]
-
-    return reduce
-
-
-OMEGA_REGIMES: tuple[Regime, ...] = (
-    Regime("every real omega", "exact", lambda d: [d, identities.value_at_zero(d)], generic=True),
-    Regime("omega != 0", "exact", lambda d: [d], generic=True),
-    Regime("4 omega a nonzero integer", "exact", _at_residues(4)),
-    Regime("2 omega a nonzero integer", "exact", _at_residues(2)),
-    Regime("omega a nonzero integer", "exact", _at_residues(1)),
-    Regime("omega -> oo", "limit", identities.large_omega_value),
-    # Only for statements free of omega: at a fixed non-integer omega every anisotropy tends
-    # to 0 with N, so "N -> oo" alone would make any comparison of anisotropies hold there.
-    Regime("N -> oo", "limit", lambda d: None if d.has(omega) else identities.large_N_value(d)),
-    Regime("N -> oo at 2 omega a nonzero integer", "limit", _large_N_at(_at_residues(2)),
-           implied_by=("4 omega a nonzero integer", "2 omega a nonzero integer", "N -> oo")),
-    Regime("N -> oo at nonzero integer omega", "limit", _large_N_at(_at_residues(1)),
-           implied_by=("4 omega a nonzero integer", "2 omega a nonzero integer", "omega a nonzero integer",
-                       "N -> oo", "N -> oo at 2 omega a nonzero integer")),
-)
 
 # Points at which a failing statement is shown failing (the first where d != 0).
 PROBES = (
@@ -115,6 +60,8 @@ class Claim:
     test); ``given`` holds what the document says its auxiliary symbols are (Delta_rem
     by Eq. 6, or 0 where it is "ignored"); ``exact`` replaces the remaining
     placeholders with the rebuilt closed forms; ``rebuilt`` is the exact statement.
+    ``stated_domain`` is where the document says the statement holds: None when it
+    says nothing, ``OMEGA_TO_INFINITY``, or a set (union of alternatives).
     """
 
     id: str
@@ -126,7 +73,11 @@ class Claim:
     rebuilt: Callable[[], sp.Eq]
     given: dict = field(default_factory=dict)
     precision: float | None = None  # half a unit of the last printed digit, for rounded numbers
-    regimes: tuple[Regime, ...] = OMEGA_REGIMES
+    components: tuple[sp.Symbol, ...] = (omega,)
+    names: tuple[str, ...] = ("omega",)
+    stated_domain: object = None
+    cases: tuple[Case, ...] | None = None
+    checked_by: str = ""  # how a claim with its own cases is checked, for the reason
     probes: tuple[dict, ...] = PROBES
     drops: tuple[str, str] | None = None  # (basis, moment) whose residual the statement drops
 
@@ -148,64 +99,228 @@ class Verdict:
     claim_id: str
     verdict: str
     reason: str
-    holds_under: tuple[str, ...]
+    holds_under: tuple[str, ...]  # the exact set in words first (or the limit), then the limits
+    holds_exactly_on: tuple[sets.Alternative, ...] = ()
+    holds_on: str = "nowhere"
+    holds_on_latex: str = r"\emptyset"
+    limits: tuple[dict, ...] = ()
+    witnesses: tuple[dict, ...] = ()
+    classes_tried: int = 0
+    unproved: tuple[str, ...] = ()
+
+    def as_json(self) -> dict:
+        return {"verdict": self.verdict, "reason": self.reason, "holds_under": list(self.holds_under),
+                "holds_exactly_on": sets.as_json(self.holds_exactly_on), "holds_on": self.holds_on,
+                "holds_on_latex": self.holds_on_latex, "limits": list(self.limits),
+                "witnesses": list(self.witnesses), "classes_tried": self.classes_tried,
+                "unproved": list(self.unproved)}
 
 
-def _vanishes(regime: Regime, d: sp.Expr) -> tuple[bool, object]:
-    reduced = regime.reduce(d)
-    if regime.kind == "exact":
-        return all(identities.vanishes_off_zero(case) for case in reduced), None
-    return reduced is not None and not identities.numerically_nonzero(reduced) and sp.simplify(reduced) == 0, reduced
+# --- numbers for reasons -------------------------------------------------------------
 
 
-def _numeric(value: sp.Expr) -> str:
-    v = sp.N(value, 6)
-    if v.has(sp.nan) or v.has(sp.zoo) or not v.is_number:
-        return "undefined (0/0)" if v.has(sp.nan) else str(v)
-    return mpmath.nstr(mpmath.mpmathify(complex(v) if v.has(sp.I) else float(v)), 6)
+def _short(value: complex) -> str:
+    if value != value:  # NaN: the printed form is 0/0 there
+        return "undefined (0/0)"
+    if abs(value.imag) > 1e-12 * max(1.0, abs(value.real)):
+        return f"({value.real:.6g} {'+' if value.imag >= 0 else '-'} {abs(value.imag):.6g}j)"
+    return f"{value.real:.6g}"
+
+
+def _evaluate(expr: sp.Expr, point: dict) -> complex | None:
+    e = sp.sympify(expr).subs(point)
+    if e.has(sp.nan, sp.zoo):
+        return complex("nan")
+    if e.free_symbols:
+        return None
+    f = sp.lambdify((), e, modules=zeros._MODULES)
+    try:
+        return complex(f())
+    except (ZeroDivisionError, ValueError, OverflowError):
+        return complex("nan")
 
 
 def witness(claim: Claim) -> str | None:
     """The first probe point where the printed statement and the exact one differ."""
     lhs, rhs = claim.sides()
+    if (lhs - rhs).has(sp.Sum, sp.Indexed, sp.Integral):
+        return None  # sums over unspecified samples have no value at a point
     for probe in claim.probes:
         point = {**_PROBE_DEFAULTS, **probe}
-        d = sp.N((lhs - rhs).subs(point), 30)
-        if d.has(sp.Sum, sp.Indexed):
-            continue  # sums over unspecified samples have no value at a point
-        if d.has(sp.nan) or (d.is_number and abs(complex(d)) > 1e-20):
-            where = ", ".join(f"{k} = {v}" for k, v in probe.items() if (lhs - rhs).has(k)) or "every point"
-            return f"at {where}: left side {_numeric(lhs.subs(point))}, right side {_numeric(rhs.subs(point))}"
+        left, right = _evaluate(lhs, point), _evaluate(rhs, point)
+        if left is None or right is None:
+            continue  # symbols other than the probe's (kappa, ...): no value to show
+        if left != left or right != right or abs(left - right) > 1e-12 * (1 + abs(left) + abs(right)):
+            shown = ", ".join(f"{k} = {v}" for k, v in probe.items() if (lhs - rhs).has(k)) or "every point"
+            return f"at {shown}: left side {_short(left)}, right side {_short(right)}"
     return None
 
 
+def _failure_points(claim: Claim, found: zeros.ZeroSet, limit: int = 6) -> tuple[dict, ...]:
+    """A few of the points where the screen saw d != 0, for the JSON record."""
+    out = []
+    for values, n in found.failures[:limit]:
+        out.append({**{name: v for name, v in zip(claim.names, values)}, "N": n})
+    return tuple(out)
+
+
+# --- the sets ------------------------------------------------------------------------
+
+
+def _scale(claim: Claim) -> sp.Expr:
+    lhs, rhs = claim.sides()
+    return sp.Abs(lhs) + sp.Abs(rhs)
+
+
+def _log_free(d: sp.Expr) -> sp.Expr:
+    """c log(u) + b (b free of logs and symbols) vanishes exactly where u - exp(-b / c) does."""
+    logs = [f for f in d.atoms(sp.log) if f.free_symbols]
+    if not logs:
+        return d
+    if len(logs) > 1:
+        return d
+    (log_term,) = logs
+    c = d.coeff(log_term)
+    rest = sp.expand(d - c * log_term)
+    if rest.free_symbols or c.free_symbols:
+        return d
+    return log_term.args[0] - sp.exp(-rest / c)
+
+
+def _case_set(claim: Claim, d: sp.Expr) -> zeros.ZeroSet:
+    holding = [case.alternative for case in claim.cases
+               if all(identities.vanishes_off_zero(e) for e in case.reduce(d))]
+    return zeros.ZeroSet(sets.simplify(holding), 0, (), ())
+
+
+@dataclass(frozen=True)
+class _Findings:
+    exact: zeros.ZeroSet
+    large_N: zeros.ZeroSet | None  # None: no N in d, or not computed
+    large_omega: bool
+    N_alone: bool  # omega-free d with lim_{N -> oo} d = 0
+
+
+def _findings(claim: Claim, d: sp.Expr) -> _Findings:
+    if claim.cases is not None:
+        return _Findings(_case_set(claim, d), None, False, False)
+    target = _log_free(d)
+    exact = zeros.zero_set(target, _scale(claim), claim.components, N)
+    if sets.everywhere(exact.alternatives, len(claim.components)):
+        return _Findings(exact, None, False, False)
+    frequency_free = not (d.free_symbols & set(claim.components))
+    large_omega = (len(claim.components) == 1 and not frequency_free
+                   and _is_zero(identities.large_omega_value(d)))
+    if frequency_free:
+        return _Findings(exact, None, large_omega, _is_zero(identities.large_N_value(d)))
+    large_N = None
+    if target.has(N) and not target.has(sp.log):
+        large_N = zeros.large_N_set(target, claim.components, N)
+    return _Findings(exact, large_N, large_omega, False)
+
+
+def _is_zero(value) -> bool:
+    return value is not None and not identities.numerically_nonzero(value) and sp.simplify(value) == 0
+
+
+def _within(inner, outer) -> bool:
+    """Every alternative of ``inner`` lies in one alternative of ``outer``."""
+    return all(any(sets._covers(o, a) for o in outer) for a in inner)
+
+
+# --- the verdict -----------------------------------------------------------------------
+
+
+def _tried(claim: Claim, found: zeros.ZeroSet) -> str:
+    if claim.cases is not None:
+        return claim.checked_by
+    return (f"every other class r/q + Z with q <= {found.max_q} and the irrational points tried fail"
+            if found.max_q else "")
+
+
 def check(claim: Claim) -> Verdict:
-    """Decide the claim: the broadest exact regime in which it holds, else its limits."""
-    d = sp.expand(claim.difference())
-    exact = [r for r in claim.regimes if r.kind == "exact"]
-    broadest = next((r for r in exact if _vanishes(r, d)[0]), None)
-    if broadest is not None and broadest is exact[0]:
-        return Verdict(claim.id, EXACT, f"holds for {broadest.condition}", (broadest.condition,))
-    limits = [(r, *_vanishes(r, d)) for r in claim.regimes if r.kind == "limit"]
-    holding = {r.condition for r, ok, _ in limits if ok} | ({broadest.condition} if broadest else set())
-    in_limit = [
-        r.condition for r, ok, _ in limits
-        if ok and not (broadest is not None and broadest.generic) and not holding & set(r.implied_by)
-    ]
+    """Decide the claim from the sets where it holds exactly and in the limits."""
+    d = sp.expand(claim.difference().doit(), log=False)
+    found = _findings(claim, d)
+    names = claim.names
+    exact_set = found.exact.alternatives
+    words, latex = sets.words(exact_set, names), sets.latex(exact_set, names)
+    record = dict(holds_exactly_on=exact_set, holds_on=words, holds_on_latex=latex,
+                  witnesses=_failure_points(claim, found.exact), classes_tried=found.exact.max_q,
+                  unproved=found.exact.unproved)
+    everywhere = sets.everywhere(exact_set, len(names))
+    if everywhere:
+        how = f" ({claim.checked_by})" if claim.checked_by else ""
+        return Verdict(claim.id, EXACT, f"holds for {words}{how}", (words,), **record)
     shown = witness(claim)
     fails = f"; fails {shown}" if shown else ""
-    if broadest is not None:
-        also = f", otherwise only as {' and as '.join(in_limit)}" if in_limit else ""
-        reason = f"holds exactly for {broadest.condition}{also}{fails}"
-        return Verdict(claim.id, EXACT_UNDER_CONDITION, reason, (broadest.condition, *in_limit))
-    if in_limit:
-        return Verdict(claim.id, ASYMPTOTIC, f"holds only as {' and as '.join(in_limit)}{fails}", tuple(in_limit))
+    limits = _limit_records(claim, found, exact_set)
+    limit_words = [entry["in words"] for entry in limits]
+    record["limits"] = tuple(limits)
+    tried = _tried(claim, found.exact)
+    domain = claim.stated_domain
+    if domain is not None and domain != OMEGA_TO_INFINITY and not _within(domain, exact_set):
+        where = sets.words(domain, names)
+        holds = f"holds exactly for {words}" if exact_set else "holds exactly nowhere"
+        reason = f"false as written: fails inside its stated domain ({where}){fails}; {holds}"
+        return Verdict(claim.id, FALSE, reason, (words,) if exact_set else (), **record)
+    if domain == OMEGA_TO_INFINITY and not found.large_omega and not exact_set:
+        reason = f"false as written: does not hold even as omega -> oo{fails}"
+        return Verdict(claim.id, FALSE, reason, (), **record)
+    if exact_set:
+        also = f", and {' and '.join(limit_words)}" if limit_words else ""
+        note = f" ({tried})" if tried else ""
+        reason = f"holds exactly for {words}{note}{also}{fails}"
+        return Verdict(claim.id, EXACT_UNDER_CONDITION, reason, (words, *limit_words), **record)
+    if limit_words:
+        note = f"; exactly nowhere ({tried})" if tried else "; exactly nowhere"
+        reason = f"holds {' and '.join(limit_words)}{note}{fails}"
+        return Verdict(claim.id, ASYMPTOTIC, reason, tuple(limit_words), **record)
     if claim.precision is not None:
-        candidates = [(r.condition, v) for r, ok, v in limits if v is not None and not v.free_symbols]
-        if not d.free_symbols:
-            candidates.append(("every point", d))
-        for where, value in candidates:
+        for where, value in _rounding_candidates(d):
             if abs(float(sp.N(value))) <= claim.precision:
-                reason = f"off by {_numeric(value)} ({where}), within the printed precision +-{claim.precision}"
-                return Verdict(claim.id, ROUNDED, reason, (where,))
-    return Verdict(claim.id, FALSE, f"holds under none of the conditions tried{fails}", ())
+                reason = f"off by {_short(complex(sp.N(value)))} ({where}), within the printed precision +-{claim.precision}"
+                return Verdict(claim.id, ROUNDED, reason, (where,), **record)
+    return Verdict(claim.id, FALSE, f"holds nowhere, exactly or in a limit ({tried}){fails}", (), **record)
+
+
+def _limit_records(claim: Claim, found: _Findings, exact_set) -> list[dict]:
+    """The limits in which d -> 0 that say more than the exact set does."""
+    out = []
+    generic = any(all(e in (sets.ANY, sets.NONZERO) for e in a) for a in exact_set)
+    if found.large_omega and not generic:
+        out.append({"limit": "omega -> oo", "in words": "elsewhere in the limit omega -> oo" if exact_set
+                    else "in the limit omega -> oo", "holds_on": [["any"]]})
+    if found.N_alone:
+        out.append({"limit": "N -> oo", "in words": "as N -> oo", "holds_on": [["any"] * len(claim.names)]})
+    limit = found.large_N
+    if limit is not None and limit.alternatives and not _within(limit.alternatives, exact_set):
+        where = sets.words(limit.alternatives, claim.names)
+        if limit.exceptions:
+            where += f", except {sets.words(limit.exceptions, claim.names)}"
+        out.append({"limit": "N -> oo", "in words": f"as N -> oo for {where}",
+                    "holds_on": sets.as_json(limit.alternatives), "except": sets.as_json(limit.exceptions)})
+    return out
+
+
+_j = sp.Symbol("j", integer=True)
+_k = sp.Symbol("k", integer=True, nonzero=True)
+
+
+def _rounding_candidates(d: sp.Expr):
+    """Limit values of d as N -> oo at nonzero integer and at half-integer omega (and N alone)."""
+    if not d.has(omega):
+        value = identities.large_N_value(d)
+        if value is not None and not value.free_symbols:
+            yield "N -> oo", value
+        return
+    for where, at in (("N -> oo for 2 omega a nonzero integer", [_k, _j + sp.Rational(1, 2)]),
+                      ("N -> oo for omega a nonzero integer", [_k]),
+                      ("N -> oo for 2 omega an odd integer", [_j + sp.Rational(1, 2)])):
+        values = [identities.large_N_value(d.subs(omega, w)) for w in at]
+        if all(v is not None and not v.free_symbols for v in values) and len(set(values)) == 1:
+            yield where, values[0]
+
+
+__all__ = ["ASYMPTOTIC", "Case", "Claim", "EXACT", "EXACT_UNDER_CONDITION", "FALSE", "OMEGA_TO_INFINITY",
+           "PROBES", "ROUNDED", "VERDICTS", "Verdict", "check", "witness"]

@@ -8,8 +8,8 @@ from sympy import Eq, Sum, cos, exp, pi, sin
 from ..induction import partial_moment, step_residual
 from ..model import N, basis_function, n, omega, x
 from ..quantities import mean_power, power_variance
-from ..verdicts import Claim
-from .notation import split_at_large_omega, COMPLEX, E_P, R_m, S_m, Var_P, Delta_rem, exact_forms
+from ..verdicts import OMEGA_TO_INFINITY, Claim
+from .notation import EVERY_OMEGA, split_at_large_omega, COMPLEX, E_P, R_m, S_m, Var_P, Delta_rem, exact_forms
 
 _j = sp.Symbol("j", integer=True, positive=True)
 _theta = 2 * pi * omega * x
@@ -32,7 +32,8 @@ CLAIMS = (
         equation="1",
         section="1",
         statement=Eq(exp(-sp.I * _theta), cos(_theta) + sp.I * sin(_theta)),
-        conditions="",
+        conditions="the Fourier basis, at every omega",
+        stated_domain=EVERY_OMEGA,
         exact=lambda e: e,
         rebuilt=lambda: Eq(basis_function("complex"), sp.expand_complex(basis_function("complex"))),
     ),
@@ -70,6 +71,7 @@ CLAIMS = (
         section="1",
         statement=Eq(R_m(N), 1 / N + R_m(N - 1)),
         conditions="for a sufficiently large omega",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(R_m(N), 1 / N + R_m(N - 1) + step_residual("complex", "R")),
         drops=("complex", "R"),
@@ -80,6 +82,7 @@ CLAIMS = (
         section="1",
         statement=Eq(E_P(COMPLEX), 1),
         conditions="by induction from Eq. 7",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(E_P(COMPLEX), split_at_large_omega(mean_power("complex"))),
         drops=("complex", "R"),
@@ -91,6 +94,7 @@ CLAIMS = (
         statement=Eq(S_m(N), 1 / N**2 + S_m(N - 1) + 4 / N * R_m(N - 1) + Delta_rem),
         given={Delta_rem: 0},
         conditions="Delta_rem can be ignored for a sufficiently large omega",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("complex", "S"),
         rebuilt=lambda: Eq(S_m(N), 1 / N**2 + S_m(N - 1) + 4 / N * R_m(N - 1) + step_residual("complex", "S")),
         drops=("complex", "S"),
@@ -101,6 +105,7 @@ CLAIMS = (
         section="1",
         statement=Eq(S_m(N), 2 - 1 / N),
         conditions="by induction from Eq. 10, residual ignored",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
         drops=("complex", "S"),

@@ -3,7 +3,8 @@
 Each is an identity between sums over the samples; the sums are kept symbolic in N
 and split by linearity, so the check holds for every N, not for a sampled few.
 Eq. 4, the expectation as an N-fold integral, is checked by doing the integral for
-N = 1, 2 (the tests take route 2 to N = 3).
+N = 1, 2 (the tests take route 2 to N = 3): that is how it is checked, not a condition.
+Eq. 2 is stated for the Fourier basis at every omega: it fails there (the sign of i).
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ from sympy import Eq, Integral, Sum, cos, exp, pi, sin, sqrt
 from ..expansion import brute_force, omega_nonzero
 from ..model import N, omega
 from ..quantities import mean_power
-from ..verdicts import Claim, Regime
+from ..sets import ANY
+from .notation import EVERY_OMEGA
+from ..verdicts import Case, Claim
 from .notation import COMPLEX, E_P, exact_forms
 
 j = sp.Symbol("j", integer=True, positive=True)
@@ -61,6 +64,7 @@ CLAIMS = (
         section="1",
         statement=Eq(F_COMPLEX, SUM_COS + sp.I * SUM_SIN),
         conditions="",
+        stated_domain=EVERY_OMEGA,
         exact=split_sums,
         rebuilt=lambda: Eq(F_COMPLEX, split_sums(F_COMPLEX)),
     ),
@@ -81,7 +85,8 @@ CLAIMS = (
         conditions="the expectation over N independent uniform samples",
         exact=exact_forms("complex"),
         rebuilt=lambda: Eq(E_P(COMPLEX), mean_power("complex")),
-        regimes=(Regime("N = 1, 2, integrated in full", "exact", _integral_cases),),
+        cases=(Case((ANY,), _integral_cases),),
+        checked_by="by integrating P over x_1, ..., x_N in full for N = 1, 2 (the tests take route 2 to N = 3)",
         probes=(),
     ),
     Claim(

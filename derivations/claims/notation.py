@@ -13,6 +13,10 @@ import sympy as sp
 from ..induction import large_omega_limit, partial_moment, step_residual
 from ..model import n
 from ..quantities import anisotropy, averaged_mean, mean_power, power_variance, second_moment
+from ..sets import ANY
+
+EVERY_OMEGA = ((ANY,),)
+"""A stated domain: the document states the equation for every real omega."""
 
 R_m = sp.Function("R_m")
 """R_m^n: E of Eq. 3 with the sum over n sample terms, prefactor 1/N kept."""

@@ -8,7 +8,8 @@ from sympy import Eq, Integral, KroneckerDelta, Rational, Sum, cos, pi, sqrt
 from ..induction import partial_moment, step_residual
 from ..model import N, expect_one_sample, n, x
 from ..quantities import mean_power, power_variance
-from ..verdicts import Claim, Regime
+from ..sets import Classes
+from ..verdicts import OMEGA_TO_INFINITY, Case, Claim
 from .complex_basis import EQ6_RESIDUAL
 from .notation import split_at_large_omega, COMPLEX, E_P, REAL, R_m, S_m, Var_P, Delta_rem, exact_forms
 
@@ -33,22 +34,26 @@ _p = sp.Symbol("p", integer=True, positive=True)
 _q = sp.Symbol("q", integer=True, nonnegative=True)
 
 
-def _index_cases(include_zero: bool):
-    """Every pair (m, n): the diagonal m = n = p, the off-diagonal n = m + p, and (0, 0)."""
+def _diagonal_and_off(low: sp.Expr):
+    """m, n >= low: the diagonal m = n and both off-diagonal orders, each with symbolic indices."""
 
     def reduce(d: sp.Expr) -> list[sp.Expr]:
-        low = _q if include_zero else _q + 1
-        cases = [d.subs({m_index: _p, n_index: _p}), d.subs({m_index: low, n_index: low + _p})]
-        if include_zero:
-            cases.append(d.subs({m_index: 0, n_index: 0}))
-        return cases
+        start = _q + low
+        return [d.subs({m_index: _p + low - 1, n_index: _p + low - 1}),
+                d.subs({m_index: start, n_index: start + _p}), d.subs({m_index: start + _p, n_index: start})]
 
     return reduce
 
 
-INDEX_REGIMES = (
-    Regime("every m, n = 0, 1, 2, ...", "exact", _index_cases(include_zero=True)),
-    Regime("m, n >= 1 (omega = 0 excluded)", "exact", _index_cases(include_zero=False)),
+_NONZERO_INDEX, _ZERO_INDEX = Classes(1, (0,)), Classes(1, (), True)
+INDEX_DOMAIN = ((Classes(1, (0,), True), Classes(1, (0,), True)),)
+"""Eq. 13's own domain: integer omega = 0, 1, 2, ... for both indices."""
+
+INDEX_CASES = (
+    Case((_NONZERO_INDEX, _NONZERO_INDEX), _diagonal_and_off(1)),
+    Case((_ZERO_INDEX, _NONZERO_INDEX), lambda d: [d.subs({m_index: 0, n_index: _p})]),
+    Case((_NONZERO_INDEX, _ZERO_INDEX), lambda d: [d.subs({m_index: _p, n_index: 0})]),
+    Case((_ZERO_INDEX, _ZERO_INDEX), lambda d: [d.subs({m_index: 0, n_index: 0})]),
 )
 
 _basis = lambda index: sqrt(2) * cos(2 * pi * index * x)  # noqa: E731  (Eq. 13 as printed)
@@ -65,7 +70,11 @@ CLAIMS = (
             Integral(_basis(m_index) * _basis(n_index), (x, 0, 1)),
             _gram_entry(Integral(_basis(m_index) * _basis(n_index), (x, 0, 1))),
         ),
-        regimes=INDEX_REGIMES,
+        components=(m_index, n_index),
+        names=("m", "n"),
+        stated_domain=INDEX_DOMAIN,
+        cases=INDEX_CASES,
+        checked_by="the diagonal, both off-diagonal orders and the zero indices, each with symbolic indices",
         probes=({m_index: 0, n_index: 0}, {m_index: 1, n_index: 1}),
     ),
     Claim(
@@ -104,6 +113,7 @@ CLAIMS = (
         statement=Eq(S_m(N), Rational(3, 2) / N**2 + S_m(N - 1) + 6 / N * R_m(N - 1) + Delta_rem),
         given={Delta_rem: 0},
         conditions="Delta_rem ignored, as for Eq. 10",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("real", "S"),
         rebuilt=lambda: Eq(
             S_m(N), Rational(3, 2) / N**2 + S_m(N - 1) + 6 / N * R_m(N - 1) + step_residual("real", "S")
@@ -116,6 +126,7 @@ CLAIMS = (
         section="2",
         statement=Eq(S_m(N), 3 - Rational(3, 2) / N),
         conditions="by induction from Eq. 17, residual ignored",
+        stated_domain=OMEGA_TO_INFINITY,
         exact=exact_forms("real"),
         rebuilt=lambda: Eq(S_m(N), split_at_large_omega(_s(N))),
         drops=("real", "S"),

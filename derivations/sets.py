@@ -1,0 +1,224 @@
+"""Sets of frequencies built from rational residue classes: the exact set where a statement holds.
+
+A set is a union of alternatives; an alternative has one element per frequency
+component; an element is ``ANY`` (every real), ``NONZERO`` (every real but 0) or
+``Classes(q, r, zero)``: omega in the union of r_i/q + Z, with omega = 0 left out
+unless ``zero`` (so ``Classes(1, (0,))`` is "omega a nonzero integer" and
+``Classes(1, (), True)`` is "omega = 0").  This module only represents, simplifies
+and describes sets (in words, LaTeX and JSON); ``zeros`` computes them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import combinations
+
+ANY = "any"
+NONZERO = "nonzero"
+
+
+@dataclass(frozen=True, order=True)
+class Classes:
+    """omega in the union of r/q + Z over r in ``r``; omega = 0 included only if ``zero``."""
+
+    q: int
+    r: tuple[int, ...]
+    zero: bool = False
+
+    def __post_init__(self) -> None:
+        assert self.q >= 1 and all(0 <= r < self.q for r in self.r), self
+        assert tuple(sorted(set(self.r))) == self.r, self
+
+    @property
+    def nowhere(self) -> bool:
+        return not self.r and not self.zero
+
+    def as_json(self) -> dict:
+        return {"q": self.q, "r": list(self.r), "zero": self.zero}
+
+
+Element = str | Classes
+Alternative = tuple[Element, ...]
+
+
+def classes(q: int, residues, zero: bool = False) -> Classes:
+    """A Classes element in lowest terms: q is the lcm of the residues' reduced denominators."""
+    residues = sorted({r % q for r in residues})
+    lowest = math.lcm(1, *(q // math.gcd(r, q) for r in residues))
+    return Classes(lowest, tuple(sorted({r * lowest // q for r in residues})), zero)
+
+
+def _rationals(c: Classes, q: int) -> set[int]:
+    """c's residues written over the denominator q (a multiple of c.q)."""
+    return {r * (q // c.q) for r in c.r}
+
+
+def contains(big: Element, small: Element) -> bool:
+    """small is a subset of big."""
+    if big == ANY:
+        return True
+    if big == NONZERO:
+        return small == NONZERO or (isinstance(small, Classes) and not small.zero)
+    if not isinstance(small, Classes):
+        return False
+    q = math.lcm(big.q, small.q)
+    return _rationals(small, q) <= _rationals(big, q) and (big.zero or not small.zero)
+
+
+def union(a: Element, b: Element) -> Element:
+    if ANY in (a, b):
+        return ANY
+    if NONZERO in (a, b):
+        other = b if a == NONZERO else a
+        return ANY if isinstance(other, Classes) and other.zero else NONZERO
+    q = math.lcm(a.q, b.q)
+    return classes(q, _rationals(a, q) | _rationals(b, q), a.zero or b.zero)
+
+
+def _covers(big: Alternative, small: Alternative) -> bool:
+    return all(contains(b, s) for b, s in zip(big, small))
+
+
+def simplify(alternatives) -> tuple[Alternative, ...]:
+    """A short union: empty alternatives dropped, subsumed ones removed, near-twins merged.
+
+    Two alternatives that agree in every component but one are replaced by one with the
+    union in that component; repeated until nothing changes.
+    """
+    alts = {a for a in alternatives if not any(isinstance(e, Classes) and e.nowhere for e in a)}
+    changed = True
+    while changed:
+        changed = False
+        for a, b in combinations(sorted(alts, key=_key), 2):
+            differing = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
+            if _covers(a, b) or _covers(b, a):
+                alts.discard(b if _covers(a, b) else a)
+            elif len(differing) == 1:
+                i = differing[0]
+                alts -= {a, b}
+                alts.add(a[:i] + (union(a[i], b[i]),) + a[i + 1:])
+            else:
+                continue
+            changed = True
+            break
+    return tuple(sorted(alts, key=_key))
+
+
+def _key(alternative: Alternative):
+    return tuple((0, "") if e == ANY else (1, "") if e == NONZERO else (2, repr(e)) for e in alternative)
+
+
+def everywhere(alternatives, dimension: int) -> bool:
+    return any(all(e == ANY for e in a) for a in alternatives) and dimension >= 0
+
+
+def as_json(alternatives) -> list:
+    return [[e if isinstance(e, str) else e.as_json() for e in a] for a in alternatives]
+
+
+def from_json(data) -> tuple[Alternative, ...]:
+    def element(e):
+        return e if isinstance(e, str) else Classes(int(e["q"]), tuple(int(r) for r in e["r"]), bool(e["zero"]))
+
+    return tuple(tuple(element(e) for e in a) for a in data)
+
+
+# --- words and LaTeX -------------------------------------------------------------
+
+
+def _levels(c: Classes) -> dict[int, set[int]]:
+    """The residues grouped by the reduced denominator d of r/q: {d: {numerators mod d}}."""
+    levels: dict[int, set[int]] = {}
+    for r in c.r:
+        g = math.gcd(r, c.q)
+        d = c.q // g
+        levels.setdefault(d, set()).add(r // g)
+    return levels
+
+
+def _full(levels: dict[int, set[int]], d: int) -> bool:
+    coprime = {a for a in range(d) if math.gcd(a, d) == 1} if d > 1 else {0}
+    return levels.get(d, set()) == coprime
+
+
+def _scaled(d: int, name: str) -> str:
+    return name if d == 1 else f"{d} {name}"
+
+
+def _class_words(c: Classes, name: str) -> str:
+    if not c.r:
+        return f"{name} = 0" if c.zero else "nowhere"
+    levels = _levels(c)
+    # The largest divisor D of q whose every level is full: "D omega an integer".
+    whole = max((d for d in range(1, c.q + 1) if c.q % d == 0
+                 and all(_full(levels, e) for e in range(1, d + 1) if d % e == 0)), default=None)
+    parts = []
+    if whole is not None:
+        parts.append(f"{_scaled(whole, name)} {'an' if c.zero else 'a nonzero'} integer")
+    for d in sorted(levels):
+        if whole is not None and whole % d == 0:
+            continue
+        if _full(levels, d):
+            kind = "an odd integer" if d in (2, 4, 8, 16) and d % 2 == 0 else f"an integer prime to {d}"
+            parts.append(f"{_scaled(d, name)} {kind}")
+        else:
+            parts.append(f"{name} in {', '.join(f'{a}/{d}' for a in sorted(levels[d]))} + Z")
+    if c.zero and whole is None:
+        parts.append(f"{name} = 0")
+    return " or ".join(parts)
+
+
+def element_words(e: Element, name: str) -> str:
+    if e == ANY:
+        return f"{name} any real"
+    if e == NONZERO:
+        return f"{name} != 0"
+    return _class_words(e, name)
+
+
+def words(alternatives, names: tuple[str, ...]) -> str:
+    """The set in words: "omega a nonzero integer or 4 omega an odd integer"."""
+    if not alternatives:
+        return "nowhere"
+    if len(names) == 1:
+        return " or ".join(element_words(a[0], names[0]) for a in alternatives)
+    if any(all(e == ANY for e in a) for a in alternatives):
+        return "every real " + ", ".join(names)
+    phrases = []
+    for a in alternatives:
+        parts = [element_words(e, n) for e, n in zip(a, names)]
+        phrases.append(", ".join(parts))
+    return "; or ".join(phrases)
+
+
+def _class_latex(c: Classes, name: str) -> str:
+    pieces = []
+    for r in c.r:
+        if r == 0:
+            pieces.append(r"\mathbb{Z}\setminus\{0\}" if not c.zero else r"\mathbb{Z}")
+        else:
+            g = math.gcd(r, c.q)
+            pieces.append(rf"\tfrac{{{r // g}}}{{{c.q // g}}} + \mathbb{{Z}}")
+    if c.zero and 0 not in c.r:
+        pieces.append(r"\{0\}")
+    return rf"{name} \in " + r" \cup ".join(rf"\left({p}\right)" if "+" in p or "setminus" in p else p
+                                              for p in pieces)
+
+
+def element_latex(e: Element, name: str) -> str:
+    if e == ANY:
+        return rf"{name} \in \mathbb{{R}}"
+    if e == NONZERO:
+        return rf"{name} \neq 0"
+    if e.nowhere:
+        return r"\emptyset"
+    return _class_latex(e, name)
+
+
+def latex(alternatives, names: tuple[str, ...]) -> str:
+    """The set as math: each alternative a conjunction, the union as 'or'."""
+    if not alternatives:
+        return r"\emptyset"
+    return r" \;\text{ or }\; ".join(
+        r",\ ".join(element_latex(e, n) for e, n in zip(a, names)) for a in alternatives)
