@@ -5,6 +5,7 @@ real omega (omega = 0 included) and every integer N >= 1.  ``basis`` is
 ``"complex"`` or ``"real"``.
 """
 
+from . import sets
 from .claims import claims
 from .errors import BASES, MOMENTS, InvalidArgument
 from .induction import document_step, partial_moment, step_residual
@@ -32,6 +33,6 @@ __all__ = [
     "accumulated_residual", "anisotropy", "anisotropy_db", "at_half_integer_omega",
     "at_integer_omega", "averaged_mean", "averaged_variance", "check", "claims",
     "document_step", "epsilon", "large_N_limit", "large_omega_limit", "mean_power",
-    "omega", "partial_moment", "power_variance", "residual_threshold", "second_moment",
+    "omega", "partial_moment", "sets", "power_variance", "residual_threshold", "second_moment",
     "step_residual",
 ]

@@ -140,6 +140,7 @@ def snippet(row: Row, claim) -> str:
                      r"$\varepsilon$ for every $|\omega| \geq \omega^*$, where")
         parts.append(display(sp.Eq(sp.Symbol(r"\omega^*"), residual_threshold(*claim.drops), evaluate=False)))
     parts.append(rf"\noindent\textbf{{Verdict: {text(row.verdict)}.}} {text(row.reason)}.")
+    parts.append(rf"\noindent\textit{{Holds exactly for}} ${row.holds_on_latex}$.")
     return "\n\n".join(parts) + "\n"
 
 
@@ -147,7 +148,7 @@ def verdict_table(table: list[Row]) -> str:
     lines = [r"\begin{longtable}{p{0.2\linewidth}p{0.08\linewidth}p{0.2\linewidth}p{0.42\linewidth}}",
              r"\textbf{claim} & \textbf{Eq.} & \textbf{verdict} & \textbf{holds for} \\ \hline \endhead"]
     for r in table:
-        holds = text(r.holds_under[0]) if r.holds_under else "---"
+        holds = text(r.holds_on) if r.holds_exactly_on else "---"
         lines.append(rf"\texttt{{{text(r.id)}}} & {text(r.equation)} & {text(r.verdict)} & {holds} \\")
     lines.append(r"\end{longtable}")
     return "\n".join(lines) + "\n"

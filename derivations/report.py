@@ -1,20 +1,26 @@
 """Every claim checked and compared with its recorded expectation, as plain rows.
 
 The expected verdicts live in ``claims/expected_verdicts.json``, reviewed by hand
-against the document; a verdict or condition that changes makes its row fail.
+against the document; a verdict, its condition or its exact set that changes makes
+its row fail.  Claims are checked in two processes where the machine has two cores
+(forked after the shared closed forms exist), and the claims' derived forms come from
+``forms_cache`` when this very derivation has been run before.
 """
 
 from __future__ import annotations
 
 import json
+import multiprocessing
+import os
 from dataclasses import asdict, dataclass
 from importlib import resources
 
 import sympy as sp
 
+from . import forms_cache, sets
 from .claims import claims
 from .quantities import residual_threshold
-from .verdicts import Claim, check
+from .verdicts import Claim, Verdict, check
 
 
 @dataclass(frozen=True)
@@ -33,11 +39,18 @@ class Row:
     statement_latex: str
     rebuilt_latex: str
     threshold: str | None  # how large omega must be for a dropped residual to stay below epsilon
+    holds_exactly_on: list
+    holds_on: str
+    holds_on_latex: str
+    limits: list
+    witnesses: list
+    classes_tried: int
+    expected_set: list | None = None
 
     @property
     def matches(self) -> bool:
-        condition = self.holds_under[0] if self.holds_under else None
-        return self.verdict == self.expected_verdict and condition == self.expected_condition
+        return (self.verdict == self.expected_verdict and self.holds_on == self.expected_condition
+                and self.holds_exactly_on == self.expected_set)
 
     def as_json(self) -> dict:
         return {**asdict(self), "holds_under": list(self.holds_under), "matches": self.matches}
@@ -56,16 +69,33 @@ def _equation_latex(eq: sp.Eq) -> str:
     return f"{sp.latex(eq.lhs)} = {sp.latex(eq.rhs)}"
 
 
-def _threshold(claim: Claim) -> str | None:
-    if claim.drops is None:
+def _threshold_text(bound) -> str | None:
+    if bound is None:
         return None
-    bound = residual_threshold(*claim.drops)
     return f"|accumulated residual| <= epsilon for every |omega| >= {sp.sstr(bound)}"
 
 
-def row(claim: Claim, expected: dict[str, dict]) -> Row:
-    verdict = check(claim)
-    rebuilt = claim.rebuilt()
+def derive_forms(claim: Claim) -> dict:
+    """What the derivation computes for one claim: both exact sides, the rebuilt statement, the threshold."""
+    return {"sides": claim.sides(), "rebuilt": claim.rebuilt(),
+            "threshold": residual_threshold(*claim.drops) if claim.drops else None}
+
+
+def derived_forms() -> dict[str, dict]:
+    """Every claim's derived forms: from the cache of this very derivation, else derived (and cached)."""
+    forms = forms_cache.load()
+    if forms is None or set(forms) != {c.id for c in claims()}:
+        forms = {c.id: derive_forms(c) for c in claims()}
+        forms_cache.store(forms)
+    for claim in claims():
+        claim.__dict__.setdefault("_exact_sides", forms[claim.id]["sides"])
+    return forms
+
+
+def row(claim: Claim, expected: dict[str, dict], forms: dict | None = None) -> Row:
+    verdict: Verdict = check(claim)
+    forms = forms or derive_forms(claim)
+    rebuilt = forms["rebuilt"]
     record = expected.get(claim.id, {})
     return Row(
         id=claim.id,
@@ -81,10 +111,42 @@ def row(claim: Claim, expected: dict[str, dict]) -> Row:
         expected_condition=record.get("condition"),
         statement_latex=_equation_latex(claim.statement),
         rebuilt_latex=_equation_latex(rebuilt),
-        threshold=_threshold(claim),
+        threshold=_threshold_text(forms["threshold"]),
+        holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
+        holds_on=verdict.holds_on,
+        holds_on_latex=verdict.holds_on_latex,
+        limits=list(verdict.limits),
+        witnesses=list(verdict.witnesses),
+        classes_tried=verdict.classes_tried,
+        expected_set=record.get("holds_exactly_on"),
     )
 
 
-def rows() -> list[Row]:
+_SHARED: dict = {}
+
+
+def _row_at(index: int) -> Row:
+    claim = claims()[index]
+    return row(claim, _SHARED["expected"], _SHARED["forms"][claim.id])
+
+
+def _workers() -> int:
+    chosen = os.environ.get("WHITENOISE_VERIFY_SYMBOLIC_WORKERS")
+    if chosen and chosen.isdigit():
+        return max(1, int(chosen))
+    return min(2, os.cpu_count() or 1)
+
+
+def rows(workers: int | None = None) -> list[Row]:
+    """Every claim's row, in document order; ``workers`` processes (default: 2 where there are 2 cores)."""
     expected = expected_verdicts()
-    return [row(c, expected) for c in claims()]
+    forms = derived_forms()
+    _SHARED.update(expected=expected, forms=forms)
+    workers = _workers() if workers is None else workers
+    order = sorted(range(len(claims())), key=lambda i: claims()[i].equation != "2D")  # slowest first
+    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        done = {i: _row_at(i) for i in order}
+    else:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            done = dict(zip(order, pool.map(_row_at, order, chunksize=1)))
+    return [done[i] for i in range(len(claims()))]

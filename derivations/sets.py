@@ -216,9 +216,38 @@ def element_latex(e: Element, name: str) -> str:
     return _class_latex(e, name)
 
 
+def _latex_name(name: str) -> str:
+    return "\\" + name if name.startswith("omega") else name
+
+
 def latex(alternatives, names: tuple[str, ...]) -> str:
     """The set as math: each alternative a conjunction, the union as 'or'."""
+    names = tuple(_latex_name(n) for n in names)
     if not alternatives:
         return r"\emptyset"
     return r" \;\text{ or }\; ".join(
         r",\ ".join(element_latex(e, n) for e, n in zip(a, names)) for a in alternatives)
+
+
+# --- membership ------------------------------------------------------------------
+
+
+def element_contains(e: Element, value) -> bool:
+    """Whether the real ``value`` (a Fraction or int for rationals, a float otherwise) lies in e."""
+    from fractions import Fraction
+
+    if e == ANY:
+        return True
+    if value == 0:
+        return e == ANY or (isinstance(e, Classes) and e.zero)
+    if e == NONZERO:
+        return True
+    if not isinstance(value, (int, Fraction)):
+        return False  # a residue class holds only rationals
+    scaled = Fraction(value) * e.q
+    return scaled.denominator == 1 and int(scaled) % e.q in e.r
+
+
+def member(alternatives, point) -> bool:
+    """Whether the point (one value per component) lies in the union."""
+    return any(all(element_contains(e, v) for e, v in zip(a, point)) for a in alternatives)

@@ -254,6 +254,8 @@ def check(claim: Claim) -> Verdict:
         return Verdict(claim.id, EXACT, f"holds for {words}{how}", (words,), **record)
     shown = witness(claim)
     fails = f"; fails {shown}" if shown else ""
+    if found.exact.unproved:
+        fails += f"; looks 0 but is not proved at: {'; '.join(found.exact.unproved)}"
     limits = _limit_records(claim, found, exact_set)
     limit_words = [entry["in words"] for entry in limits]
     record["limits"] = tuple(limits)

@@ -522,6 +522,12 @@ def _proved(pattern, combo) -> bool:
     try:
         return proved_zero(pattern.form(), combo)
     except _Unsupported:
+        # Phases not of the form exp(i a pi omega) with a rational (e.g. exp(2 pi i omega x)):
+        # with every component free, cancelling after the exponential rewrite still decides zero.
+        if all(s.kind == "free" for s in combo):
+            from .identities import vanishes_off_zero  # noqa: PLC0415
+
+            return vanishes_off_zero(_opaque(pattern.d))
         return False
 
 
@@ -541,56 +547,56 @@ def _constant_zero(expr: sp.Expr) -> bool:
 
 
 class _LeadingScreen:
-    """The numerator's coefficients of N^k for k at least the denominator's degree, compiled.
+    """The numerator's coefficients of N^k for k at least the denominator's degree, for a numeric look.
 
     If one of them is clearly nonzero at a point of a state, d cannot tend to 0 there
     (the denominator's degree at a state is at most its generic one), so only states that
-    pass this screen are decided exactly.
+    pass this screen are decided exactly.  The coefficients are evaluated straight from
+    the ring's terms (float coefficients, cached powers of each generator's value).
     """
 
     def __init__(self, form: ZForm, n_symbol: sp.Symbol):
-        position = form.ring.symbols.index(n_symbol)
+        symbols = form.ring.symbols
+        position = symbols.index(n_symbol)
         degree = sum(m * max((monom[position] for monom in f.monoms()), default=0) for f, m in form.denominator)
-        ring = form.ring
-        top: dict[int, list] = {}
+        self.top: dict[int, list] = {}
         for monom, coeff in form.numerator.terms():
             if monom[position] >= degree:
-                top.setdefault(monom[position], []).append((monom, coeff))
-        self.symbols = [sym for sym in ring.symbols if sym != n_symbol]
-        self.periods, self.z, self.components = form.periods, form.z, form.components
-        exprs, scales = [], []
-        for terms in top.values():
-            exprs.append(sum((sp.Rational(c) * sp.Mul(*(s**e for s, e in zip(ring.symbols, m) if s != n_symbol))
-                              for m, c in terms), sp.Integer(0)))
-            scales.append(sum((abs(sp.Rational(c)) * sp.Mul(*(s**e for s, e in zip(ring.symbols, m) if s != n_symbol))
-                               for m, c in terms), sp.Integer(0)))
-        self.values = sp.lambdify(self.symbols, exprs, modules=_MODULES) if exprs else None
-        self.scales = sp.lambdify(self.symbols, scales, modules=_MODULES) if exprs else None
+                used = tuple((k, e) for k, e in enumerate(monom) if e and k != position)
+                self.top.setdefault(monom[position], []).append((used, float(coeff)))
+        self.symbols, self.form = symbols, form
+
+    def _values(self, states: tuple[State, ...], trial: int) -> list[complex]:
+        point = dict(zip(self.form.components, _point(states, trial)))
+        values = []
+        for k, sym in enumerate(self.symbols):
+            if sym in point:
+                values.append(point[sym])
+            elif sym in self.form.z:
+                index = self.form.z.index(sym)
+                values.append(cmath.exp(1j * math.pi * point[self.form.components[index]] / self.form.periods[index]))
+            elif sym == _IMAG:
+                values.append(1j)
+            elif sym == _PI:
+                values.append(math.pi)
+            elif sym == _ZETA:
+                values.append(1.0)
+            else:
+                values.append(_OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)] if not sym.is_integer else 2 + trial)
+        return values
 
     def may_vanish(self, states: tuple[State, ...]) -> bool:
-        if self.values is None:
-            return True
         for trial in range(2):
-            point = dict(zip(self.components, _point(states, trial)))
-            args, absolute = [], []
-            for k, sym in enumerate(self.symbols):
-                if sym in point:
-                    value = point[sym]
-                elif sym in self.z:
-                    c = self.components[self.z.index(sym)]
-                    value = cmath.exp(1j * math.pi * point[c] / self.periods[self.z.index(sym)])
-                elif sym == _IMAG:
-                    value = 1j
-                elif sym == _PI:
-                    value = math.pi
-                elif sym == _ZETA:
-                    value = 1.0
-                else:
-                    value = _OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)] if not sym.is_integer else 2 + trial
-                args.append(value)
-                absolute.append(abs(value))
-            for value, scale in zip(self.values(*args), self.scales(*absolute)):
-                if not abs(complex(value)) <= _NUMERIC_TOLERANCE * (1.0 + abs(complex(scale))):
+            values = self._values(states, trial)
+            for terms in self.top.values():
+                total, scale = 0j, 0.0
+                for used, coeff in terms:
+                    term = coeff
+                    for k, e in used:
+                        term *= values[k] ** e
+                    total += term
+                    scale += abs(term)
+                if not abs(total) <= _NUMERIC_TOLERANCE * (1.0 + scale):
                     return False
         return True
 

@@ -5,7 +5,7 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations import VERDICTS, N, check, claims, omega
+from derivations import VERDICTS, N, check, claims, omega, sets
 from derivations.claims import DuplicateClaim, _registry
 from derivations.claims.notation import A_r, REAL, Var_P, COMPLEX
 from derivations.identities import vanishes_off_zero
@@ -31,7 +31,8 @@ def test_verdict_is_the_recorded_one(claim_id):
     record = expected_verdicts()[claim_id]
     assert verdict.verdict in VERDICTS
     assert verdict.verdict == record["verdict"], verdict.reason
-    assert (verdict.holds_under[0] if verdict.holds_under else None) == record["condition"]
+    assert verdict.holds_on == record["condition"]
+    assert sets.as_json(verdict.holds_exactly_on) == record["holds_exactly_on"]
 
 
 @pytest.mark.parametrize("claim_id", [c for c in CLAIMS if CLAIMS[c].statement.has(omega) or c.startswith("eq")])
@@ -64,16 +65,23 @@ MUTANTS = [
     ("Eq. 6 with N - 2", _mutated("eq6", statement=sp.Eq(CLAIMS["eq6"].statement.lhs,
         2 * (N - 2) * sp.sin(sp.pi * omega) ** 2 / (N * (sp.pi * omega) ** 2))), "exact under condition"),
     ("Eq. 6 with cos for sin", _mutated("eq6", statement=sp.Eq(CLAIMS["eq6"].statement.lhs,
-        2 * (N - 1) * sp.cos(sp.pi * omega) ** 2 / (N * (sp.pi * omega) ** 2))), "asymptotic only"),
+        2 * (N - 1) * sp.cos(sp.pi * omega) ** 2 / (N * (sp.pi * omega) ** 2))), "exact under condition"),
+    # At omega = 0 sinc is 1, so the decay-free residual holds there and nowhere else.
     ("Eq. 6 without its omega decay", _mutated("eq6", statement=sp.Eq(
-        CLAIMS["eq6"].statement.lhs, 2 * (N - 1) / N)), "false as written"),
+        CLAIMS["eq6"].statement.lhs, 2 * (N - 1) / N)), "exact under condition"),
+    # Eq. 11 is stated for sufficiently large omega: a value that is wrong even there is false as written.
     ("Eq. 11 with 2 + 1/N", _mutated("eq11", statement=sp.Eq(CLAIMS["eq11"].statement.lhs, 2 + 1 / N)),
-     "asymptotic only"),
+     "false as written"),
     ("Eq. 11 with 2/N for 1/N", _mutated("eq11", statement=sp.Eq(CLAIMS["eq11"].statement.lhs, 2 - 2 / N)),
-     "asymptotic only"),
+     "false as written"),
+    ("Eq. 11 with 2 + 1/N, no stated domain", _mutated("eq11", stated_domain=None, statement=sp.Eq(
+        CLAIMS["eq11"].statement.lhs, 2 + 1 / N)), "asymptotic only"),
     ("Eq. 12 corrected to 1 - 1/N", _mutated("eq12", statement=sp.Eq(Var_P(COMPLEX), 1 - 1 / N)),
      "exact under condition"),
-    ("Eq. 12 at 1/N", _mutated("eq12", statement=sp.Eq(Var_P(COMPLEX), 1 / N)), "false as written"),
+    # Var P = 0 at omega = 0 (P = N there), so 1/N is right there as N -> oo, and nowhere exactly.
+    ("Eq. 12 at 1/N", _mutated("eq12", statement=sp.Eq(Var_P(COMPLEX), 1 / N)), "asymptotic only"),
+    ("Eq. 12 at 1 + 1/N", _mutated("eq12", statement=sp.Eq(Var_P(COMPLEX), 1 + 1 / N)), "asymptotic only"),
+    ("Eq. 12 at 2", _mutated("eq12", statement=sp.Eq(Var_P(COMPLEX), 2)), "false as written"),
     ("Eq. 19 taken as 3", _mutated("eq19", statement=sp.Eq(Var_P(REAL), 3)), "false as written"),
     ("Eq. 13 with every inner product 1", _mutated("eq13", statement=sp.Eq(CLAIMS["eq13"].statement.lhs, 1)),
      "false as written"),
@@ -81,10 +89,10 @@ MUTANTS = [
         CLAIMS["runs_K10_real_dB"].statement.lhs, -8)), "false as written"),
     ("anisotropy ~ 1/K^2", _mutated("runs_inverse_K_real", statement=sp.Eq(
         A_r(REAL, sp.Symbol("K", integer=True, positive=True)),
-        A_r(REAL, 1) / sp.Symbol("K", integer=True, positive=True) ** 2)), "false as written"),
+        A_r(REAL, 1) / sp.Symbol("K", integer=True, positive=True) ** 2)), "exact under condition"),
     ("three times as much", _mutated("abstract_twice", statement=sp.Eq(
         CLAIMS["abstract_twice"].statement.lhs, 3 * CLAIMS["abstract_twice"].statement.rhs / 2)),
-     "false as written"),
+     "exact under condition"),  # both anisotropies are 0 at omega = 0, and only there do they agree exactly
 ]
 
 
@@ -101,3 +109,11 @@ def test_every_verdict_is_reachable():
 def test_false_verdict_names_a_failing_point():
     assert "omega = 3/10" in check(CLAIMS["eq8"]).reason
     assert "undefined (0/0)" in check(CLAIMS["eq6"]).reason
+
+
+def test_degenerate_mutants_hold_only_at_zero():
+    """The mutants that survive at omega = 0 do so because both sides vanish there (P = N, Var 0)."""
+    for label, claim, verdict in MUTANTS:
+        if label in ("anisotropy ~ 1/K^2", "three times as much", "Eq. 6 without its omega decay"):
+            assert check(claim).holds_on == "omega = 0", label
+    assert check(dict((m[0], m[1]) for m in MUTANTS)["Eq. 6 with cos for sin"]).holds_on == "4 omega an odd integer"

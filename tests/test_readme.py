@@ -13,7 +13,7 @@ def test_readme_table_has_every_claim_with_its_verdict_and_condition():
              for m in re.finditer(r"^\| `([^`]+)` \| [^|]+ \| ([^|]+) \| ([^|]+) \|", README, re.M)}
     for claim in claims():
         verdict = check(claim)
-        condition = verdict.holds_under[0] if verdict.holds_under else "—"
+        condition = verdict.holds_on.replace("|", "\\|") if verdict.holds_exactly_on else "—"
         assert table.get(claim.id) == (verdict.verdict, condition), claim.id
 
 
