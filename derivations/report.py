@@ -76,9 +76,20 @@ def _threshold_text(bound) -> str | None:
 
 
 def derive_forms(claim: Claim) -> dict:
-    """What the derivation computes for one claim: both exact sides, the rebuilt statement, the threshold."""
-    return {"sides": claim.sides(), "rebuilt": claim.rebuilt(),
-            "threshold": residual_threshold(*claim.drops) if claim.drops else None}
+    """What the derivation computes for one claim, and the text of it that a row shows.
+
+    Both exact sides, the expressions a claim with its own cases must see vanish, and
+    the rebuilt statement and residual threshold as text and LaTeX.
+    """
+    rebuilt = claim.rebuilt()
+    threshold = residual_threshold(*claim.drops) if claim.drops else None
+    cases = None
+    if claim.cases is not None:
+        d = sp.expand(claim.difference().doit(), log=False)
+        cases = [case.reduce(d) for case in claim.cases]
+    return {"sides": claim.sides(), "cases": cases, "rebuilt": _equation_text(rebuilt),
+            "rebuilt_latex": _equation_latex(rebuilt), "statement": _equation_text(claim.statement),
+            "statement_latex": _equation_latex(claim.statement), "threshold": _threshold_text(threshold)}
 
 
 def derived_forms() -> dict[str, dict]:
@@ -89,29 +100,30 @@ def derived_forms() -> dict[str, dict]:
         forms_cache.store(forms)
     for claim in claims():
         claim.__dict__.setdefault("_exact_sides", forms[claim.id]["sides"])
+        if forms[claim.id]["cases"] is not None:
+            claim.__dict__.setdefault("_case_expressions", forms[claim.id]["cases"])
     return forms
 
 
 def row(claim: Claim, expected: dict[str, dict], forms: dict | None = None) -> Row:
     verdict: Verdict = check(claim)
     forms = forms or derive_forms(claim)
-    rebuilt = forms["rebuilt"]
     record = expected.get(claim.id, {})
     return Row(
         id=claim.id,
         equation=claim.equation,
         section=claim.section,
-        statement=_equation_text(claim.statement),
-        rebuilt=_equation_text(rebuilt),
+        statement=forms["statement"],
+        rebuilt=forms["rebuilt"],
         conditions=claim.conditions,
         verdict=verdict.verdict,
         reason=verdict.reason,
         holds_under=verdict.holds_under,
         expected_verdict=record.get("verdict"),
         expected_condition=record.get("condition"),
-        statement_latex=_equation_latex(claim.statement),
-        rebuilt_latex=_equation_latex(rebuilt),
-        threshold=_threshold_text(forms["threshold"]),
+        statement_latex=forms["statement_latex"],
+        rebuilt_latex=forms["rebuilt_latex"],
+        threshold=forms["threshold"],
         holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
         holds_on=verdict.holds_on,
         holds_on_latex=verdict.holds_on_latex,

@@ -168,6 +168,7 @@ def _failure_points(claim: Claim, found: zeros.ZeroSet, limit: int = 6) -> tuple
 
 
 def _scale(claim: Claim) -> sp.Expr:
+    """What the numeric screen measures d against: |lhs| + |rhs| (d itself for log statements)."""
     lhs, rhs = claim.sides()
     return sp.Abs(lhs) + sp.Abs(rhs)
 
@@ -188,8 +189,10 @@ def _log_free(d: sp.Expr) -> sp.Expr:
 
 
 def _case_set(claim: Claim, d: sp.Expr) -> zeros.ZeroSet:
-    holding = [case.alternative for case in claim.cases
-               if all(identities.vanishes_off_zero(e) for e in case.reduce(d))]
+    # The reduced expressions are derived forms: the report may have them from its cache.
+    reduced = claim.__dict__.get("_case_expressions") or [case.reduce(d) for case in claim.cases]
+    holding = [case.alternative for case, cases in zip(claim.cases, reduced)
+               if all(identities.vanishes_off_zero(e) for e in cases)]
     return zeros.ZeroSet(sets.simplify(holding), 0, (), ())
 
 

@@ -93,17 +93,23 @@ class Numeric:
         rest = [(_OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)] if not s.is_integer else 2 + (trial + k) % 3)
                 for k, s in enumerate(self.others)]
         try:
-            return complex(self.d(*point, n, *rest)), abs(complex(self.scale(*point, n, *rest)))
-        except (ZeroDivisionError, OverflowError, ValueError):
+            terms = [complex(t) for t in self.d(*point, n, *rest)]
+        except (ZeroDivisionError, OverflowError, ValueError, TypeError):
             return complex("nan"), 1.0
+        return sum(terms), sum(abs(t) for t in terms)
 
 
 def numeric(d: sp.Expr, scale: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol) -> Numeric:
-    d, scale = _opaque(d), _opaque(scale)
-    others = tuple(sorted((d.free_symbols | scale.free_symbols) - set(components) - {n_symbol}, key=sp.default_sort_key))
+    """d compiled once as the list of its terms: their sum is d, the sum of their sizes its scale.
+
+    (``scale`` is accepted for symmetry with the claim's sides; the terms give a scale of
+    the same order without compiling a second expression.)
+    """
+    d = _opaque(d)
+    others = tuple(sorted(d.free_symbols - set(components) - {n_symbol}, key=sp.default_sort_key))
     args = (*components, n_symbol, *others)
-    return Numeric(components, others, sp.lambdify(args, d, modules=_MODULES),
-                   sp.lambdify(args, scale, modules=_MODULES))
+    terms = sp.lambdify(args, list(sp.Add.make_args(d)), modules=_MODULES)
+    return Numeric(components, others, terms, None)
 
 
 def _point(states: tuple[State, ...], trial: int) -> tuple[float, ...]:
