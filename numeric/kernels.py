@@ -1,14 +1,23 @@
 """The periodogram P(omega) = |F(omega)|^2 / N for a batch of runs.
 
-Two paths, as in finufft's own tests: ``direct`` is the reference, a plain sum over
-samples with the phase reduced exactly; ``grid`` computes integer frequencies
-0..K with finufft's type-1 transform.  The tests hold the fast path to the direct
-one with a tolerance tied to the requested precision.
+``periodogram`` picks the fastest exact path for the frequencies it is given
+(``numeric.lattice``): integer frequencies, arithmetic progressions and clusters of
+arbitrary real frequencies go through one finufft type-1 transform per run, with
+the residual off the lattice handled by a short Taylor series; what is left goes
+through ``direct_sums``, the plain sum over samples with the phase reduced exactly.
+The direct sum is the reference the tests hold every fast path to, with a tolerance
+tied to finufft's requested precision (as finufft's own tests do).
 
-Why the exact phase: at omega ~ 1e8 the float64 product 2 pi omega x is off by
-~1e-7 rad.  We form omega x exactly as p + e (Dekker's error-free product), take
-p minus its nearest integer (exact in float64), add e, and only then multiply by
-2 pi, so the phase is right to ~1e-16 rad whatever omega.
+Why the exact phase: omega and x are floats, that is dyadic rationals, so omega x
+mod 1 is a well-defined number that float64 arithmetic can form exactly.  Write
+x = M 2^(e - 53) with M < 2^53 an integer (``frexp``); then omega x = w M with
+w = omega 2^(e - 53) (a power-of-two scaling: exact), and w M = (w - rint w) M mod 1
+because rint(w) M is an integer.  g = w - rint(w) lies in [-1/2, 1/2], so g M is
+formed exactly as p + err (Dekker's error-free product, no overflow possible) and
+p - rint(p) + err is omega x mod 1 up to one final rounding (~1e-16 turns), for
+every finite omega up to 1.8e308.  Where |omega x| < 1/4 the plain product is used
+instead: it is exact to 2^-53 relative there, and the scaling could underflow.  The plain float64 phase 2 pi omega x is off by
+~1e-7 rad at omega = 1e8 and meaningless beyond 1e16.
 """
 
 from __future__ import annotations
@@ -18,6 +27,8 @@ import numpy as np
 from . import validation
 
 _SPLIT = 134217729.0  # 2^27 + 1: Veltkamp's splitter for float64
+_TEMP_BYTES = 64 << 20  # every temporary of the direct sum stays near 64 MiB
+_VALUES_PER_CHUNK_BYTES = 96  # bytes per (run, omega, sample) value the direct sum holds at once
 
 
 def _split(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -26,17 +37,31 @@ def _split(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return high, a - high
 
 
-def fractional_turns(omega: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """omega * x minus its nearest integer, computed without losing the product's low bits.
+def sample_parts(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """x = M 2^(e - 53) with M an integer below 2^53: (exponent e - 53, M's two halves, x)."""
+    fraction, exponent = np.frexp(x)
+    mantissa = np.ldexp(fraction, 53)
+    m_hi, m_lo = _split(mantissa)
+    return exponent - 53, m_hi, m_lo, x
 
-    Exact product p + e = omega x (Dekker): the fraction p - round(p) is exact in float64,
-    so the only rounding left is the final addition of e (below 1e-16 in turns).
-    """
-    p = omega * x
-    a_hi, a_lo = _split(omega)
-    b_hi, b_lo = _split(x)
-    e = ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
-    return (p - np.rint(p)) + e
+
+def turns_from_parts(omega: np.ndarray, parts) -> np.ndarray:
+    """omega x mod 1 (in [-1, 1]) from ``sample_parts(x)``, exact up to the last rounding."""
+    shift, m_hi, m_lo, x = parts
+    w = np.ldexp(omega, shift)  # only scaled down: no overflow; underflow only where |omega x| < 2^-969
+    g = w - np.rint(w)  # exact, in [-1/2, 1/2]
+    mantissa = m_hi + m_lo
+    p = g * mantissa
+    g_hi, g_lo = _split(g)
+    err = ((g_hi * m_hi - p) + g_hi * m_lo + g_lo * m_hi) + g_lo * m_lo
+    product = omega * x  # the plain product: within 2^-53 relative of omega x, so exact enough when small
+    return np.where(np.abs(product) < 0.25, product, (p - np.rint(p)) + err)
+
+
+def fractional_turns(omega, x) -> np.ndarray:
+    """omega * x minus an integer, formed exactly for every finite float omega and x in [0, 1]."""
+    omega, x = np.broadcast_arrays(np.asarray(omega, dtype=np.float64), np.asarray(x, dtype=np.float64))
+    return turns_from_parts(omega, sample_parts(x))
 
 
 def _basis_sum(basis: str, turns: np.ndarray) -> np.ndarray:
@@ -49,29 +74,63 @@ def _basis_sum(basis: str, turns: np.ndarray) -> np.ndarray:
 
 def _rows_per_chunk(n_samples: int, n_omegas: int, bytes_per_value: int = 64) -> int:
     """Runs per chunk so that the temporary (runs, omegas, N) arrays stay near 64 MiB."""
-    return max(1, (64 << 20) // max(1, n_samples * n_omegas * bytes_per_value))
+    return max(1, _TEMP_BYTES // max(1, n_samples * n_omegas * bytes_per_value))
 
 
-def sums_direct(basis: str, samples: np.ndarray, omegas: np.ndarray) -> np.ndarray:
-    """F(omega) for each run: shape (runs, len(omegas)), complex (or real for 'real')."""
+def _chunks(runs: int, n_samples: int, n_omegas: int):
+    """(run slice, sample slice, omega slice) tiles whose (runs, omegas, samples) temporaries stay bounded."""
+    budget = max(1, _TEMP_BYTES // _VALUES_PER_CHUNK_BYTES)
+    omega_step = max(1, min(n_omegas, budget))
+    sample_step = max(1, min(n_samples, budget // omega_step))
+    run_step = max(1, budget // (omega_step * sample_step))
+    for r in range(0, runs, run_step):
+        for w in range(0, n_omegas, omega_step):
+            for s in range(0, n_samples, sample_step):
+                yield slice(r, r + run_step), slice(s, s + sample_step), slice(w, w + omega_step)
+
+
+def direct_sums(basis: str, samples: np.ndarray, omegas: np.ndarray) -> np.ndarray:
+    """F(omega) for each run by the direct sum: shape (runs, len(omegas)), complex (or real for 'real').
+
+    Tiles over runs, samples and frequencies, so no temporary exceeds ~64 MiB whatever
+    the shape (partial sums over sample tiles are added up).
+    """
     runs, n_samples = samples.shape
-    out = np.empty((runs, omegas.size), dtype=np.complex128 if basis == "complex" else np.float64)
-    step = _rows_per_chunk(n_samples, omegas.size)
-    for start in range(0, runs, step):
-        block = samples[start:start + step]
-        turns = fractional_turns(omegas[None, :, None], block[:, None, :])
-        out[start:start + step] = _basis_sum(basis, turns)
+    out = np.zeros((runs, omegas.size), dtype=np.complex128 if basis == "complex" else np.float64)
+    for rows, cols, freqs in _chunks(runs, n_samples, omegas.size):
+        parts = sample_parts(samples[rows, cols])
+        turns = turns_from_parts(omegas[None, freqs, None], tuple(p[:, None, :] for p in parts))
+        out[rows, freqs] += _basis_sum(basis, turns)
     return out
 
 
-def periodogram(basis: str, samples, omegas) -> np.ndarray:
-    """P(omega) = |F(omega)|^2 / N for every run and every real omega: shape (runs, len(omegas))."""
+sums_direct = direct_sums  # the name the Monte Carlo blocks used
+
+
+def direct_periodogram(basis: str, samples, omegas) -> np.ndarray:
+    """P by the direct exact-phase sum only: the slow reference twin of ``periodogram``."""
+    basis, samples, omegas = _checked(basis, samples, omegas)
+    return np.abs(direct_sums(basis, samples, omegas)) ** 2 / samples.shape[1]
+
+
+def _checked(basis, samples, omegas):
     basis = validation.check_basis(basis)
     samples = validation.check_sample_array(samples)
     omegas = validation.check_omegas(omegas)
     validation.check_memory(samples.shape[0] * omegas.size * 16, "the periodogram array")
-    sums = sums_direct(basis, samples, omegas)
-    return np.abs(sums) ** 2 / samples.shape[1]
+    return basis, samples, omegas
+
+
+def periodogram(basis: str, samples, omegas) -> np.ndarray:
+    """P(omega) = |F(omega)|^2 / N for every run and every real omega: shape (runs, len(omegas)).
+
+    Exact phase for every finite omega; integer grids, arithmetic progressions and dense
+    clusters of frequencies go through finufft (``numeric.lattice``), the rest directly.
+    """
+    from .lattice import fast_sums
+
+    basis, samples, omegas = _checked(basis, samples, omegas)
+    return np.abs(fast_sums(basis, samples, omegas)) ** 2 / samples.shape[1]
 
 
 GRID_EPS = 1e-12

@@ -1,10 +1,15 @@
-"""The periodogram kernels against a 40-digit mpmath reference and against each other."""
+"""The periodogram kernels against a 40-digit mpmath reference, an exact rational one, and each other."""
+
+import tracemalloc
+from fractions import Fraction
 
 import mpmath
 import numpy as np
 import pytest
 
-from numeric.kernels import fractional_turns, grid_periodogram, naive_periodogram, periodogram, GRID_EPS
+from numeric.kernels import (GRID_EPS, direct_periodogram, fractional_turns, grid_periodogram, naive_periodogram,
+                             periodogram)
+from numeric.lattice import LATTICE_EPS, plan_lattices
 
 OMEGAS = np.array([0.0, 1e-7, 0.3, 1.5, 7.0, 40.25, 1000.5, 12345678.9, 1e8 - 0.25, 1e8, 1e8 + 0.37])
 
@@ -23,7 +28,8 @@ def _reference(basis, row, omega):
 @pytest.mark.parametrize("n_samples", [1, 7, 200])
 def test_direct_kernel_within_1e_9_of_40_digit_reference_up_to_1e8(basis, n_samples):
     samples = np.random.default_rng(n_samples).random((2, n_samples))
-    ours = periodogram(basis, samples, OMEGAS)
+    ours = direct_periodogram(basis, samples, OMEGAS)
+    assert np.allclose(periodogram(basis, samples, OMEGAS), ours, rtol=1e-9)
     for r in range(2):
         for i, omega in enumerate(OMEGAS):
             ref = _reference(basis, samples[r], omega)
@@ -80,3 +86,94 @@ BAD = [
 def test_bad_kernel_arguments(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+HUGE = [1e21, 1e23, 1e30, 1e100, 1e300, 1.7e308, np.finfo(float).max, -1e23, -1e300, -1.7e308, 2.0**60 + 2**8,
+        1e16 + 2, 123456789.123, 1e-300, 5e-324, -0.3, -1000.5, -1e8 - 0.37]
+
+
+def _exact_turns(omega: float, x: float) -> Fraction:
+    """omega x mod 1 as an exact rational (both are dyadic rationals)."""
+    t = Fraction(omega) * Fraction(x)
+    return t - (t.numerator // t.denominator)
+
+
+def _rational_reference(basis, row, omega):
+    with mpmath.workdps(40):
+        angles = [2 * mpmath.pi * mpmath.mpf(_exact_turns(omega, float(x)).numerator)
+                  / _exact_turns(omega, float(x)).denominator for x in row]
+        if basis == "complex":
+            f = mpmath.fsum(mpmath.cos(a) for a in angles) ** 2 + mpmath.fsum(mpmath.sin(a) for a in angles) ** 2
+            return f / len(row)
+        return 2 * mpmath.fsum(mpmath.cos(a) for a in angles) ** 2 / len(row)
+
+
+def test_fractional_turns_is_exact_against_rationals_at_every_magnitude():
+    x = np.random.default_rng(3).random(64)
+    x[:4] = (0.0, 1.0, 0.5, 5e-324)
+    for omega in HUGE:
+        ours = fractional_turns(np.full(x.size, omega), x)
+        for value, xi in zip(ours, x):
+            exact = _exact_turns(omega, float(xi))
+            # ours is congruent to the exact fraction mod 1, within one rounding (2^-53 turns)
+            gap = Fraction(float(value)) - exact
+            assert abs(gap - round(gap)) <= Fraction(1, 2**52), (omega, xi, value)
+
+
+@pytest.mark.parametrize("basis", ["complex", "real"])
+def test_periodogram_within_1e_9_of_rational_reference_at_huge_omega(basis):
+    samples = np.random.default_rng(16).random((2, 16))
+    for ours in (periodogram(basis, samples, HUGE), direct_periodogram(basis, samples, HUGE)):
+        assert np.all(np.isfinite(ours))
+        for r in range(2):
+            for i, omega in enumerate(HUGE):
+                ref = float(_rational_reference(basis, samples[r], omega))
+                assert abs(ours[r, i] - ref) <= 1e-9 * ref, (omega, ours[r, i], ref)
+
+
+def test_phase_of_huge_omega_is_not_trivial():
+    """At 1e23 the products are not integers, so the reference itself is not just P = N."""
+    samples = np.random.default_rng(16).random((1, 16))
+    assert abs(float(_rational_reference("complex", samples[0], 1e23)) - 16) > 1
+
+
+FAST_CASES = {
+    "integers": np.arange(1000, dtype=float),
+    "progression": 3 + 0.37 * np.arange(800),
+    "half-integers": 0.5 + np.arange(600),
+    "arbitrary": np.random.default_rng(2).random(700) * 500,
+    "far progression": 1e12 + 0.25 * np.arange(500),
+    "huge integers": 2.0**70 + 2.0**18 * np.arange(300),
+    "two clusters": np.concatenate([np.arange(300) + 0.3, 1e6 + np.arange(300) * 0.5]),
+}
+
+
+@pytest.mark.parametrize("basis", ["complex", "real"])
+@pytest.mark.parametrize("case", sorted(FAST_CASES))
+def test_fast_periodogram_matches_its_direct_twin(basis, case):
+    omegas = FAST_CASES[case]
+    lattices, rest = plan_lattices(omegas, 400)
+    assert lattices and rest.size < omegas.size  # the case really takes a fast path
+    samples = np.random.default_rng(9).random((2, 400))
+    fast = periodogram(basis, samples, omegas)
+    slow = direct_periodogram(basis, samples, omegas)
+    # finufft's error on F is about eps * sum |c_j| = eps N; the Taylor coefficients sum to at most
+    # e^(pi/2) < 5, and P = |F|^2 / N then errs by about 2 |F| (5 eps N) / N; 10 covers eps being a target.
+    bound = 10 * 5 * LATTICE_EPS * 2 * np.sqrt(slow * 400) * np.sqrt(2) + 1e-12
+    assert np.all(np.abs(fast - slow) <= bound)
+
+
+def test_a_lone_frequency_goes_to_the_direct_sum():
+    lattices, rest = plan_lattices(np.array([0.3, 1e8 + 0.37]), 1000)
+    assert not lattices and list(rest) == [0, 1]
+
+
+def test_direct_sum_temporaries_stay_bounded_over_samples():
+    """Many samples, few runs: the direct sum tiles over samples too (once it held (runs, omegas, N) whole)."""
+    samples = np.random.default_rng(0).random((2, 200_000))
+    omegas = np.random.default_rng(1).random(30) * 100 + 0.1
+    tracemalloc.start()
+    direct_periodogram("complex", samples, omegas)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert peak < 200 * 2**20, peak  # the untiled sum needed about 2 * 30 * 2e5 * 64 B = 770 MB
