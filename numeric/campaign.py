@@ -1,8 +1,13 @@
 """The Monte Carlo campaign: every check, the controls, one multiple-testing correction.
 
-Three kinds of check, all z-tests of an estimate against a value under test:
+Kinds of check, all z-tests of an estimate against a value under test:
 - ``exact``: the rebuilt closed forms (E[P], E[P^2], Var P, Delta_R, Delta_S) at
   every point; they must hold.
+- ``pooled``: E[P], E[P^2] and Var P where they are the same at many frequencies
+  (every nonzero integer omega, complex; every nonzero half-integer, real), pooled
+  over 1024 (2048) of them per run with batch-means standard errors
+  (``numeric.pooled``): the checks that resolve the document's 1/N terms; the
+  document's statements are decided there too.
 - ``document``: each numbered statement with numeric content, at every point; it
   must hold where its exact difference is 0 and be rejected where the difference is
   resolvable (larger than the critical z plus a 5-sigma power margin); elsewhere
@@ -29,13 +34,16 @@ import derivations
 from derivations.claims.complex_basis import EQ6_RESIDUAL
 from derivations.claims.notation import Delta_rem
 
+from . import cluster
 from .exact import exact_expression
 from .montecarlo import result_from_moments, simulate
+from .pooled import POOL_K, pooled_block_runs, simulate_pooled
 from .radial import band_measurements
 
 ALPHA = 1e-6
 CAMPAIGN_N = (1, 2, 3, 4, 8, 64, 1024)
-OMEGAS = (0.3, 0.5, 1.5, 2.7, 40.25, 1000.5, 1.0, 7.0, 1000.0)
+OMEGAS = (0.3, 0.5, 1.5, 2.7, 40.25, 1000.5, 0.25, 1.75, 1.0, 7.0, 1000.0)
+POOLED_N = (8, 64, 1024)  # below N = 8 a run's pooled values hinge on a few sample gaps: skewed, not pooled
 QUANTITIES = {  # quantity -> (estimate field, its standard error field, label)
     "mean": ("mean", "mean_se", "E[P]"),
     "second_moment": ("second_moment", "second_moment_se", "E[P^2]"),
@@ -61,6 +69,8 @@ class Check:
     se: float
     expect: str = "holds"  # holds | fails | unresolved
     rejected: bool = False
+    runs: int = 0  # runs behind the estimate (repetitions for band, sphere rings and torus rings)
+    where: str = ""  # the frequencies, when not one omega (pooled checks)
 
     @property
     def z(self) -> float:
@@ -81,6 +91,13 @@ class Check:
     def resolution(self, z_crit: float) -> float:
         """The smallest relative deviation from the exact value this check would detect."""
         return z_crit * self.se / max(abs(self.exact), 1e-300)
+
+    def runs_to_resolve(self, z_crit: float) -> float | None:
+        """Runs at which the gap between the exact and the tested value reaches (z_crit + margin) SEs."""
+        gap = abs(self.exact - self.tested)
+        if self.runs < 2 or gap <= 1e-12 * (1 + abs(self.exact)):
+            return None
+        return self.runs * ((z_crit + POWER_MARGIN) * self.se / gap) ** 2
 
 
 @cache
@@ -104,6 +121,8 @@ def _se(se: float, exact: float) -> float:
 @cache
 def _printed(claim_id: str) -> sp.Expr:
     """The value a document statement gives its quantity: its right side, or its printed Delta."""
+    if claim_id == "abstract_same_mean":  # "the same radial mean": the real estimate against the complex form
+        return exact_expression("mean", "complex")
     claim = next(c for c in derivations.claims() if c.id == claim_id)
     if Delta_rem in claim.given:
         return sp.sympify(claim.given[Delta_rem])
@@ -116,7 +135,9 @@ DOCUMENT = (
     ("eq11", "complex", "second_moment"), ("eq12", "complex", "variance"),
     ("eq16", "real", "residual_R"), ("eq16_mean", "real", "mean"), ("eq17", "real", "residual_S"),
     ("eq18", "real", "second_moment"), ("eq19", "real", "variance"),
+    ("abstract_same_mean", "real", "mean"),
 )
+POOLED_DOCUMENT = tuple(d for d in DOCUMENT if d[2] in ("mean", "second_moment", "variance"))
 
 
 def _flip_residual(expr: sp.Expr) -> sp.Expr:
@@ -145,8 +166,9 @@ CONTROLS = (
 
 
 def default_runs(n_samples: int, base_runs: int) -> int:
-    """Runs at N: base_runs at N >= 1024, up to 16 times more for small N (cheap, and sharper)."""
-    return int(base_runs * 1024 // max(n_samples, 64))
+    """Runs of the point checks at N: 16 base_runs up to N = 64 (cheap, and sharpest where the residuals
+    matter), base_runs / 4 at N = 1024, where the pooled checks carry the resolution."""
+    return max(2, int(base_runs * 1024 // max(n_samples, 64) // (4 if n_samples >= 1024 else 1)))
 
 
 @dataclass(frozen=True)
@@ -170,7 +192,7 @@ def _point_checks(results, n_samples: int) -> list[Check]:
                 exact = _value(exact_expression(quantity, basis), n_samples, omega)
                 est, se = float(getattr(result, field)[i]), float(getattr(result, se_field)[i])
                 checks.append(Check("exact", label, quantity, basis, n_samples, float(omega), exact, exact, est,
-                                    _se(se, exact)))
+                                    _se(se, exact), runs=result.runs))
             for claim_id, claim_basis, quantity in DOCUMENT:
                 if claim_basis != basis:
                     continue
@@ -179,7 +201,7 @@ def _point_checks(results, n_samples: int) -> list[Check]:
                 tested = _value(_printed(claim_id), n_samples, omega)
                 est, se = float(getattr(result, field)[i]), float(getattr(result, se_field)[i])
                 checks.append(Check("document", claim_id, quantity, basis, n_samples, float(omega), exact, tested,
-                                    est, _se(se, exact), expect="decide"))
+                                    est, _se(se, exact), expect="decide", runs=result.runs))
     return checks
 
 
@@ -192,7 +214,7 @@ def _control_checks(results_by_n) -> list[Check]:
         exact = _value(exact_expression(quantity, basis), n_samples, omega)
         checks.append(Check("control", name, quantity, basis, n_samples, omega, exact,
                             _value(wrong(), n_samples, omega), float(getattr(result, field)[i]),
-                            _se(float(getattr(result, se_field)[i]), exact), expect="fails"))
+                            _se(float(getattr(result, se_field)[i]), exact), expect="fails", runs=result.runs))
     return checks
 
 
@@ -248,15 +270,15 @@ def _band_checks(seed: int, repetitions: int) -> list[Check]:
     return checks
 
 
-TORUS = dict(N=64, K=10, repetitions=4000, rings=tuple((float(r), 1.0) for r in range(1, 9)))
+TORUS = dict(N=64, K=10, repetitions=2000, rings=tuple((float(r), 1.0) for r in range(1, 9)))
 
 
-def _torus_checks(seed: int) -> list[Check]:
+def _torus_checks(seed: int, repetitions: int = TORUS["repetitions"]) -> list[Check]:
     from .torus import RING_BASES, measure_rings
 
     checks = []
     for basis in RING_BASES:
-        measured = measure_rings(basis, TORUS["N"], TORUS["K"], TORUS["repetitions"], TORUS["rings"], seed)
+        measured = measure_rings(basis, TORUS["N"], TORUS["K"], repetitions, TORUS["rings"], seed)
         for m in measured:
             where = f"ring {m.label} ({m.size} vectors)"
             checks.append(Check("torus", f"{where}: radial mean", "radial_mean", basis, m.N, None, 1.0, 1.0,
@@ -301,26 +323,146 @@ def holm(checks: list[Check], alpha: float = ALPHA) -> list[Check]:
     return [replace(c, rejected=r) for c, r in zip(checks, rejected)]
 
 
-def run_campaign(seed: int = 0, base_runs: int = 20000, band_repetitions: int = 1000, workers: int = 1,
-                 progress=None) -> CampaignResult:
+def _pooled_checks(pooled, n_samples: int) -> list[Check]:
+    """Exact forms and the document's statements where E[P], E[P^2], Var P are the same at every pooled omega."""
+    checks = []
+    for basis, result in pooled.items():
+        # every nonzero integer omega (complex) or half-integer (real) gives these values: take omega = 1
+        for quantity in ("mean", "second_moment", "variance"):
+            field, se_field, label = QUANTITIES[quantity]
+            exact = _value(exact_expression(quantity, basis), n_samples, 1.0)
+            est, se = getattr(result, field), _se(getattr(result, se_field), exact)
+            checks.append(Check("pooled", label, quantity, basis, n_samples, None, exact, exact, est, se,
+                                runs=result.runs, where=result.where))
+        for claim_id, claim_basis, quantity in POOLED_DOCUMENT:
+            if claim_basis != basis:
+                continue
+            field, se_field, _ = QUANTITIES[quantity]
+            exact = _value(exact_expression(quantity, basis), n_samples, 1.0)
+            checks.append(Check("document", claim_id, quantity, basis, n_samples, None, exact,
+                                _value(_printed(claim_id), n_samples, 1.0), getattr(result, field),
+                                _se(getattr(result, se_field), exact), expect="decide", runs=result.runs,
+                                where=result.where))
+    return checks
+
+
+TORUS_VECTOR_N = (4, 64)
+
+
+def _torus_vector_checks(seed: int, runs: int) -> list[Check]:
+    """E[P] and Var P at real frequency vectors, both ring bases, against derivations.torus."""
+    from .torus_vectors import BASES as VECTOR_BASES, VECTORS, exact_moments, simulate_vectors
+
+    checks = []
+    for basis in VECTOR_BASES:
+        for n_samples in TORUS_VECTOR_N:
+            m = simulate_vectors(basis, n_samples, runs, seed)
+            for i, (w1, w2) in enumerate(VECTORS):
+                mean, var = exact_moments(basis, n_samples, w1, w2)
+                where = f"omega = ({w1:.4g}, {w2:.4g})"
+                checks.append(Check("torus", f"E[P] at {where}", "mean", basis, n_samples, None, mean, mean,
+                                    float(m.mean[2 * i]), _se(float(m.mean_se[2 * i]), mean), runs=runs, where=where))
+                checks.append(Check("torus", f"Var P at {where}", "variance", basis, n_samples, None, var, var,
+                                    float(m.variance[2 * i]), _se(float(m.variance_se[2 * i]), var), runs=runs,
+                                    where=where))
+    return checks
+
+
+def pooled_runs(base_runs: int) -> int:
+    """Pooled runs at every N in POOLED_N: each gives 1024 (2048) values, so they cost little."""
+    return max(2, base_runs)
+
+
+def torus_vector_runs(base_runs: int) -> int:
+    return max(2, 2 * base_runs)
+
+
+def _side_tasks(seed: int, base_runs: int, band_repetitions: int, torus_repetitions: int):
+    """The checks that do not merge blocks: one task each, run beside the blocks."""
+    return ((_torus_checks, (seed, torus_repetitions)), (_sphere_checks, (seed, base_runs)), (_band_checks, (seed, band_repetitions)),
+            (_torus_vector_checks, (seed, torus_vector_runs(base_runs))))
+
+
+def run_campaign(seed: int = 0, base_runs: int = 8000, band_repetitions: int = 1000, workers: int = 1,
+                 progress=None, scheduler: str | None = None,
+                 torus_repetitions: int = TORUS["repetitions"]) -> CampaignResult:
+    """Every check, on ``workers`` local processes or the Dask ``scheduler``; the result depends on neither."""
     omegas = np.array(OMEGAS)
-    results_by_n = {}
-    for n_samples in CAMPAIGN_N:
-        runs = default_runs(n_samples, base_runs)
-        moments = simulate(derivations.BASES, n_samples, omegas, runs, seed, workers=workers,
-                           progress=(lambda done, n=n_samples: progress(n, done)) if progress else None)
-        results_by_n[n_samples] = {b: result_from_moments(b, n_samples, omegas, runs, seed, m)
-                                   for b, m in moments.items()}
+    results_by_n, pooled_by_n = {}, {}
+    report = (lambda n: (lambda done: progress(n, done))) if progress else (lambda n: None)
+    with cluster.executor(workers, scheduler) as pool:
+        side = [pool.submit(fn, *args) for fn, args in _side_tasks(seed, base_runs, band_repetitions,
+                                                                   torus_repetitions)]
+        for n_samples in CAMPAIGN_N:
+            runs = default_runs(n_samples, base_runs)
+            moments = simulate(derivations.BASES, n_samples, omegas, runs, seed, pool=pool, progress=report(n_samples))
+            results_by_n[n_samples] = {b: result_from_moments(b, n_samples, omegas, runs, seed, m)
+                                       for b, m in moments.items()}
+        for n_samples in POOLED_N:
+            pooled_by_n[n_samples] = simulate_pooled(n_samples, pooled_runs(base_runs), seed, pool=pool,
+                                                     progress=report(n_samples))
+        side_checks = [task.result() for task in side]
     checks = [c for n in CAMPAIGN_N for c in _point_checks(results_by_n[n], n)]
+    checks += [c for n in POOLED_N for c in _pooled_checks(pooled_by_n[n], n)]
     checks += _control_checks(results_by_n)
-    checks += _band_checks(seed, band_repetitions)
-    checks += _sphere_checks(seed, base_runs)
-    checks += _torus_checks(seed)
-    z_crit = -NormalDist().inv_cdf(ALPHA / len(checks) / 2)
+    for part in side_checks:
+        checks += part
+    assert len(checks) <= FAMILY_BOUND, len(checks)  # minimum_runs plans with this family size
+    z_crit = critical_z(len(checks))
     checks = holm([_decide(c, z_crit) for c in checks])
     return CampaignResult(tuple(checks), z_crit, seed, base_runs, dict(BAND, repetitions=band_repetitions))
 
 
 def work_units(base_runs: int) -> int:
-    """Sample draws the campaign makes: the measure its budget is planned in."""
-    return sum(default_runs(n, base_runs) * n for n in CAMPAIGN_N)
+    """Sample draws the campaign makes (the pooled runs counted too): what the progress bar counts."""
+    return (sum(default_runs(n, base_runs) * n for n in CAMPAIGN_N)
+            + sum(pooled_runs(base_runs) * n for n in POOLED_N))
+
+
+FAMILY_BOUND = 2500
+"""At most this many checks in the family; ``minimum_runs`` plans with its (slightly larger) critical z."""
+PILOT = dict(seed=2**40 + 9, base_runs=256)
+SAFETY = 1.25  # the pilot's standard errors are known to a few per cent; 25 % more runs covers that
+
+
+def critical_z(family: int) -> float:
+    """Holm's first (strictest) critical |z| for a family of this size at ALPHA."""
+    return -NormalDist().inv_cdf(ALPHA / family / 2)
+
+
+def _control_runs_needed(check: Check, z_crit: float) -> float:
+    """Runs at which the control's gap is (z_crit + margin) standard errors."""
+    per_run_sd = check.se * math.sqrt(check.runs)
+    return ((z_crit + POWER_MARGIN) * per_run_sd / abs(check.exact - check.tested)) ** 2
+
+
+@cache
+def minimum_runs() -> int:
+    """The smallest --runs at which every control that scales with --runs is rejected with the margin.
+
+    Derived from a pilot with a seed of its own: each control's per-run standard deviation,
+    the campaign's strictest critical z plus POWER_MARGIN, and the runs each control gets
+    per unit of --runs (16 at N = 4, 4 for the sphere); times SAFETY, rounded up to 50.
+    The torus and band controls have fixed sizes and are rejected at any --runs.
+    """
+    from .sphere import simulate_modes
+
+    z_crit = critical_z(FAMILY_BOUND)
+    seed, base = PILOT["seed"], PILOT["base_runs"]
+    n_control = {n for _, _, _, n, _, _ in CONTROLS}
+    results = {}
+    for n in n_control:
+        runs = default_runs(n, base)
+        moments = simulate(derivations.BASES, n, np.array(OMEGAS), runs, seed)
+        results[n] = {b: result_from_moments(b, n, np.array(OMEGAS), runs, seed, m) for b, m in moments.items()}
+    per_unit = [_control_runs_needed(c, z_crit) / (c.runs / base) for c in _control_checks(results)]
+    sphere = SPHERE_CONTROL
+    from .sphere import exact_variance
+
+    moments = simulate_modes(((sphere["l"], sphere["m"]),), sphere["N"], 4 * base, seed)
+    var = exact_variance(sphere["l"], sphere["m"], sphere["N"])
+    wrong = exact_variance(sphere["l"], sphere["m"], sphere["N"], kappa_value=sphere["kappa"])
+    check = Check("control", "sphere", "variance", "sphere", sphere["N"], None, var, wrong,
+                  float(moments.variance[0]), float(moments.variance_se[0]), runs=4 * base)
+    per_unit.append(_control_runs_needed(check, z_crit) / 4)
+    return int(math.ceil(SAFETY * max(per_unit) / 50) * 50)

@@ -13,7 +13,7 @@ variance of a difference.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass
 from functools import cache
 
@@ -21,8 +21,8 @@ import numpy as np
 
 from derivations import BASES, document_step
 
-from . import validation
-from .estimators import Moments, merge_all
+from . import cluster, validation
+from .estimators import Moments
 from .kernels import _rows_per_chunk, fractional_turns
 from .streams import stream
 
@@ -82,41 +82,74 @@ def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, se
     return out
 
 
-def _blocks_task(args) -> list[dict[str, Moments]]:
-    bases, n_samples, omegas, seed, blocks = args
-    return [block_moments(bases, n_samples, omegas, seed, b, size) for b, size in blocks]
+def _blocks_task(bases, n_samples, omegas, seed, blocks) -> tuple[int, dict[str, Moments]]:
+    """Runs done and the blocks' moments merged in block order (the fold ``merge_streamed`` continues)."""
+    merged = None
+    for b, size in blocks:
+        merged = merge_into(merged, block_moments(bases, n_samples, omegas, seed, b, size))
+    return sum(size for _, size in blocks), merged
 
 
-def _block_plan(runs: int, n_samples: int) -> list[tuple[int, int]]:
-    per = block_runs(n_samples)
-    return [(b, min(per, runs - b * per)) for b in range((runs + per - 1) // per)]
+def merge_into(total: dict[str, Moments] | None, part: dict[str, Moments]) -> dict[str, Moments]:
+    """The left fold's next step, per key: total (earlier blocks) merged with part (the next ones)."""
+    if total is None:
+        return part
+    return {key: total[key].merge(value) for key, value in part.items()}
+
+
+def block_plan(runs: int, per_block: int):
+    """(block, runs in it) for every block, lazily: nothing is built per block up front."""
+    for b in range((runs + per_block - 1) // per_block):
+        yield b, min(per_block, runs - b * per_block)
+
+
+def _grouped(plan, size: int):
+    group = []
+    for item in plan:
+        group.append(item)
+        if len(group) == size:
+            yield group
+            group = []
+    if group:
+        yield group
+
+
+def merge_streamed(pool, calls, progress=None) -> dict[str, Moments]:
+    """Fold the (runs, moments) results of ``calls`` in order, a bounded number in flight, nothing kept per block."""
+    total = None
+    for runs_done, moments in cluster.ordered_results(pool, calls, cluster.window_for(pool)):
+        total = merge_into(total, moments)
+        if progress is not None:
+            progress(runs_done)
+    return total
 
 
 def simulate(bases, n_samples: int, omegas, runs: int, seed: int = 0, workers: int = 1,
-             chunk_blocks: int = 4, progress=None) -> dict[str, Moments]:
-    """Moments of the per-run columns for each basis, merged over all blocks in block order."""
+             chunk_blocks: int = 4, progress=None, scheduler: str | None = None, pool=None) -> dict[str, Moments]:
+    """Moments of the per-run columns for each basis, merged over all blocks in block order.
+
+    ``pool``: an open executor (``numeric.cluster``) to share; otherwise one is opened for
+    ``workers`` local processes or the Dask ``scheduler``.  The result does not depend on either.
+    """
     bases = tuple(validation.check_basis(b) for b in bases)
     n_samples = validation.check_samples_count(n_samples)
     omegas = validation.check_omegas(omegas)
     runs = validation.check_runs(runs)
     seed = validation.check_seed(seed)
+    workers = validation.check_workers(workers)
+    chunk_blocks = validation.check_chunk_blocks(chunk_blocks)
     if runs < 2:
         raise validation.InvalidArgument(f"runs={runs} must be at least 2 for a standard error")
     validation.check_memory(block_runs(n_samples) * n_samples * 8 * 3 + n_samples * omegas.size * 8 * 6,
                             f"one block of N={n_samples} samples at {omegas.size} frequencies")
-    plan = _block_plan(runs, n_samples)
-    tasks = [(bases, n_samples, omegas, seed, plan[i:i + chunk_blocks]) for i in range(0, len(plan), chunk_blocks)]
-    results: list[dict[str, Moments]] = []
-    pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 else None
-    try:
-        for task, done in zip(tasks, pool.map(_blocks_task, tasks) if pool else map(_blocks_task, tasks)):
-            results.extend(done)
-            if progress is not None:
-                progress(sum(size for _, size in task[4]))  # runs finished
-    finally:
-        if pool:
-            pool.shutdown()
-    return {b: merge_all([r[b] for r in results]) for b in bases}
+    calls = ((_blocks_task, (bases, n_samples, omegas, seed, group))
+             for group in _grouped(block_plan(runs, block_runs(n_samples)), chunk_blocks))
+    with _open(pool, workers, scheduler) as active:
+        return merge_streamed(active, calls, progress)
+
+
+def _open(pool, workers: int, scheduler: str | None):
+    return nullcontext(pool) if pool is not None else cluster.executor(workers, scheduler)
 
 
 @dataclass(frozen=True)
@@ -156,10 +189,11 @@ def result_from_moments(basis: str, n_samples: int, omegas: np.ndarray, runs: in
 
 
 def monte_carlo(basis: str, N: int, omegas, runs: int, seed: int = 0, workers: int = 1,
-                chunk_blocks: int = 4) -> MonteCarloResult:
+                chunk_blocks: int = 4, scheduler: str | None = None) -> MonteCarloResult:
     """E[P], E[P^2], Var P and the last step's residuals, estimated from ``runs`` runs of N samples."""
     omegas = validation.check_omegas(omegas)
-    moments = simulate((basis,), N, omegas, runs, seed, workers, chunk_blocks)[validation.check_basis(basis)]
+    moments = simulate((basis,), N, omegas, runs, seed, workers, chunk_blocks,
+                       scheduler=scheduler)[validation.check_basis(basis)]
     return result_from_moments(basis, N, omegas, runs, seed, moments)
 
 

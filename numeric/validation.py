@@ -53,6 +53,18 @@ def check_sample_array(samples: object) -> np.ndarray:
     return array
 
 
+def check_workers(value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not value >= 1:
+        raise InvalidArgument(f"workers={value!r} must be an integer >= 1 (1: this process only)")
+    return int(value)
+
+
+def check_chunk_blocks(value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not value >= 1:
+        raise InvalidArgument(f"chunk_blocks={value!r} must be an integer >= 1 (blocks per task)")
+    return int(value)
+
+
 def check_budget(value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (value > 0 and math.isfinite(value)):
         raise InvalidArgument(f"budget={value!r} must be a positive number of seconds")

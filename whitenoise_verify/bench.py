@@ -54,29 +54,71 @@ def kernel_throughput(n_samples: int = 1000, n_frequencies: int = 1000, runs: in
     return lines
 
 
-def plan_runs(budget: float, workers: int) -> int:
-    """--runs that fits the campaign into ``budget`` seconds, from a short timed pilot."""
+def _timed(fn, *args) -> float:
+    start = time.perf_counter()
+    fn(*args)
+    return time.perf_counter() - start
+
+
+def _scalable_parts(base_runs: int) -> None:
+    """The parts of the campaign whose work grows with --runs, serially."""
     import numpy as np
 
-    from numeric.campaign import OMEGAS, work_units
-    from numeric.montecarlo import simulate
+    import derivations
+    from numeric import campaign
+    from numeric.pooled import simulate_pooled
+    from numeric.sphere import simulate_modes
+    from numeric.torus_vectors import BASES, simulate_vectors
 
-    pilot_runs, n_samples = 2048, 64
-    simulate(("complex", "real"), n_samples, np.array(OMEGAS), 2, seed=0)  # derives the printed terms once
+    for n in campaign.CAMPAIGN_N:
+        campaign.simulate(derivations.BASES, n, np.array(campaign.OMEGAS), campaign.default_runs(n, base_runs), 0)
+    for n in campaign.POOLED_N:
+        simulate_pooled(n, campaign.pooled_runs(base_runs), 0)
+    for basis in BASES:
+        for n in campaign.TORUS_VECTOR_N:
+            simulate_vectors(basis, n, campaign.torus_vector_runs(base_runs), 0)
+    for n in campaign.SPHERE_N:
+        simulate_modes(campaign.SPHERE_MODES, n, 4 * base_runs, 0)
+
+
+def plan_runs(budget: float, workers: int, max_runs: int = 10**9) -> tuple[int, str]:
+    """--runs that fits the whole campaign into ``budget`` seconds, and a line saying what was planned.
+
+    Timed pilots: the campaign at a small size (which also warms every cache the real run
+    uses), the parts that grow with --runs at two sizes (their slope), and the fixed-size
+    torus rings and band at a fraction of their size.  Never below ``minimum_runs()``.
+    """
+    from numeric import campaign
+
     start = time.perf_counter()
-    simulate(("complex", "real"), n_samples, np.array(OMEGAS), pilot_runs, seed=0)
-    per_draw = (time.perf_counter() - start) / (pilot_runs * n_samples)
-    fixed = 6.0  # symbolic set-up, exact values and the band measurement, measured at about 5 s
-    usable = max(budget - fixed, 0.0) * max(1, workers) * 0.9  # 0.9: workers do not scale perfectly
-    runs = int(usable / (per_draw * work_units(1)))
-    return max(100, min(runs, 10**9))
+    minimum = campaign.minimum_runs()
+    small = dict(band=25, torus=50)
+    pilot = _timed(lambda: campaign.run_campaign(0, 64, band_repetitions=small["band"], workers=1,
+                                                 torus_repetitions=small["torus"]))
+    low, high = _timed(_scalable_parts, 64), _timed(_scalable_parts, 320)
+    per_run = max(high - low, 1e-9) / (320 - 64)
+    torus = _timed(campaign._torus_checks, 0, small["torus"]) * campaign.TORUS["repetitions"] / small["torus"]
+    band = _timed(campaign._band_checks, 0, small["band"]) * 1000 / small["band"]
+    setup = max(pilot - low - (torus * small["torus"] / campaign.TORUS["repetitions"]), 0.0) * 0.5  # caches warm now
+    spent = time.perf_counter() - start
+    usable = max(1, workers) * 0.9  # 0.9: workers do not scale perfectly
+    runs = int(((budget - spent - setup) * usable - torus - band) / per_run)
+
+    def predicted(r: int) -> float:
+        return spent + setup + max(torus, (torus + band + per_run * r) / usable)
+
+    if runs < minimum:
+        return minimum, (f"budget {budget:g} s is below the shortest campaign that rejects every control: "
+                         f"planning the minimum --runs {minimum} (about {predicted(minimum):.0f} s)")
+    runs = min(runs, max_runs)
+    return runs, f"budget {budget:g} s: --runs {runs} (about {predicted(runs):.0f} s, planning included)"
 
 
 _RSS_PROBE = """
 import resource, numpy as np
 from numeric.campaign import OMEGAS
 from numeric.montecarlo import simulate
-simulate(("complex", "real"), {n}, np.array(OMEGAS), {runs}, seed=0)
+simulate(("complex", "real"), {n}, np.array(OMEGAS), {runs}, seed=0, workers={workers})
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 

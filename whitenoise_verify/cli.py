@@ -14,12 +14,10 @@ import textwrap
 
 from derivations.errors import InvalidArgument
 
+from . import montecarlo_command
 from .outputs import OutputError
 
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
-DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
-MIN_RUNS, MAX_RUNS = 100, 10**9
-DEFAULT_WORKERS = min(2, os.cpu_count() or 1)
 
 
 class UsageError(Exception):
@@ -65,29 +63,6 @@ def run_symbolic(as_json: bool) -> int:
         bad = [r.id for r in table if not r.matches]
         print(f"{len(table) - len(bad)} of {len(table)} verdicts as recorded" + (f"; differ: {', '.join(bad)}" if bad else ""))
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
-
-
-def run_montecarlo(seed: int, runs: int | None, budget: float | None, workers: int, as_json: bool) -> int:
-    from tqdm import tqdm
-
-    from numeric.campaign import run_campaign, work_units
-
-    from . import montecarlo_report
-    from .bench import plan_runs
-
-    if runs is None:
-        runs = plan_runs(budget, workers) if budget is not None else DEFAULT_RUNS
-        if budget is not None:
-            print(f"budget {budget:g} s: --runs {runs}", file=sys.stderr)
-    with tqdm(total=work_units(runs), unit="draw", unit_scale=True, file=sys.stderr, desc="montecarlo",
-              disable=None) as bar:
-        result = run_campaign(seed=seed, base_runs=runs, workers=workers,
-                              progress=lambda n_samples, done: bar.update(done * n_samples))
-    if as_json:
-        print(json.dumps(montecarlo_report.as_json(result), indent=1))
-    else:
-        print(montecarlo_report.text(result))
-    return EXIT_OK if result.ok else EXIT_MISMATCH
 
 
 def run_latex(directory: str, pdf: bool) -> int:
@@ -231,20 +206,9 @@ def _at_least_one(name: str):
     return check
 
 
-def _runs_in_range(value: int) -> int:
-    if not MIN_RUNS <= value <= MAX_RUNS:
-        raise InvalidArgument(f"runs={value} must be from {MIN_RUNS} to {MAX_RUNS}")
-    return value
-
-
 def _check_seed(value: int) -> int:
     from numeric.validation import check_seed
     return check_seed(value)
-
-
-def _check_budget(value: float) -> float:
-    from numeric.validation import check_budget
-    return check_budget(value)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -252,16 +216,7 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
-    mc = sub.add_parser("montecarlo", help="check the closed forms and the document by Monte Carlo")
-    mc.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
-                    help="seed of every random stream (default 0)")
-    size = mc.add_mutually_exclusive_group()
-    size.add_argument("--runs", type=_argument("runs", int, "an integer", _runs_in_range), help=f"runs at N >= 1024, more at small N (default {DEFAULT_RUNS})")
-    size.add_argument("--budget", type=_argument("budget", float, "a number of seconds", _check_budget),
-                      help="seconds to spend; the runs are planned to fit")
-    mc.add_argument("--workers", type=_argument("workers", int, "an integer", _at_least_one("workers")), default=DEFAULT_WORKERS,
-                    help=f"worker processes (default {DEFAULT_WORKERS}); results do not depend on it")
-    mc.add_argument("--json", action="store_true", help="print every check as JSON")
+    montecarlo_command.add_parser(sub)
     tex = sub.add_parser("latex", help="write derivation.tex, one snippet per equation and the verdict table")
     tex.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
     tex.add_argument("--pdf", action="store_true", help="also compile derivation.pdf with pdflatex or latexmk")
@@ -305,13 +260,13 @@ def _run_torus_rings(args) -> int:
 def run_everything() -> int:
     symbolic = run_symbolic(as_json=False)
     print()
-    montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)
+    montecarlo = montecarlo_command.run_default()
     return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
 
 
 _COMMANDS = {
     "symbolic": lambda a: run_symbolic(a.json),
-    "montecarlo": lambda a: run_montecarlo(a.seed, a.runs, a.budget, a.workers, a.json),
+    "montecarlo": montecarlo_command.run,
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),
     "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),

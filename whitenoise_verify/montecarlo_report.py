@@ -33,15 +33,24 @@ def _resolves(c: Check, z_crit: float) -> str:
     return f"resolves {100 * c.resolution(z_crit):.2g}%"
 
 
+def _omega(c: Check) -> str:
+    return c.where if c.where else _g(c.omega)
+
+
+_HEADER = (f"  {'check':<34} {'basis':<7} {'N':>5} {'omega':>8}  {'exact':<12} {'estimate +- SE':<24}"
+           f"  {'z':>8}  {'resolves':<16} {'tested':<14} outcome")
+
+
 def _row(c: Check, z_crit: float) -> str:
-    where = f"{c.basis:<7} {c.N:>5} {_g(c.omega):>8}"
-    tested = "" if c.tested == c.exact else f"  tested {_g(c.tested)}"
-    return (f"  {c.label:<34} {where}  exact {_g(c.exact):<12} est {c.estimate:.6g} +- {c.se:.2g}"
-            f"  z {c.z:+8.2f}  {_resolves(c, z_crit)}{tested}  {outcome(c)}")
+    tested = "" if c.tested == c.exact else _g(c.tested)
+    estimate = f"{c.estimate:.6g} +- {c.se:.2g}"
+    return (f"  {c.label:<34} {c.basis:<7} {c.N:>5} {_omega(c):>8}  {_g(c.exact):<12} {estimate:<24}"
+            f"  {c.z:+8.2f}  {_resolves(c, z_crit):<16} {tested:<14} {outcome(c)}")
 
 
 _SECTIONS = (
     ("exact", "The rebuilt closed forms (each must hold)"),
+    ("pooled", "Pooled over the frequencies where the value is the same (each must hold)"),
     ("document", "The document's statements (hold where exact, rejected where resolvably false)"),
     ("control", "Negative controls (each must be rejected)"),
     ("band", "Radial mean and anisotropy over a band, as measured in practice"),
@@ -50,17 +59,36 @@ _SECTIONS = (
 )
 
 
-def text(result: CampaignResult) -> str:
-    lines = [f"Monte Carlo campaign: seed {result.seed}, {result.base_runs} runs at N >= 1024 (more at small N), "
+def text(result: CampaignResult, verbose: bool = False) -> str:
+    """The summary by group (and what stays unresolved); with ``verbose``, every check as a table too."""
+    lines = [_title(result)]
+    if verbose:
+        lines += _tables(result)
+    lines += _levels(result)
+    lines += ["", *summary_lines(result)]
+    return "\n".join(lines)
+
+
+def _title(result: CampaignResult) -> str:
+    return (f"Monte Carlo campaign: seed {result.seed}, --runs {result.base_runs} (pooled runs at N = 8, 64, 1024; "
+            f"16x that for the point checks at N <= 64), "
              f"{len(result.checks)} checks, Holm-Bonferroni at family-wise error {ALPHA:g} "
              f"(first critical |z| = {result.z_crit:.2f}); 'resolves' is the smallest relative deviation "
-             f"from the exact value that the check would detect."]
+             f"from the exact value that the check would detect.")
+
+
+def _tables(result: CampaignResult) -> list[str]:
+    lines = []
     for group, title in _SECTIONS:
         rows = [c for c in result.checks if c.group == group]
-        lines += ["", f"{title}:"]
+        lines += ["", f"{title}:", _HEADER]
         lines += [_row(c, result.z_crit) for c in rows]
+    return lines
+
+
+def _levels(result: CampaignResult) -> list[str]:
     band = result.band
-    lines += ["", f"Band: N = {band['N']}, K = {band['K']}, integer frequencies {band['k_low']}..{band['k_high']}, "
+    lines = ["", f"Band: N = {band['N']}, K = {band['K']}, integer frequencies {band['k_low']}..{band['k_high']}, "
                   f"{band['repetitions']} repetitions; anisotropy in dB:"]
     for c in (c for c in result.checks if c.group == "band" and c.label.startswith("anisotropy")):
         db = 10 * math.log10(c.estimate)
@@ -85,23 +113,116 @@ def text(result: CampaignResult) -> str:
             m = means[(c.basis, c.label.split(":")[0])]
             lines.append(f"  {c.basis:<8} {c.label.split(':')[0]:<34} measured "
                          f"{10 * math.log10(c.estimate / m.estimate ** 2):.3f} dB, exact {10 * math.log10(c.exact):.3f} dB")
+    return lines
+
+
+_GROUP_ORDER = ("exact", "pooled", "document", "control", "band", "sphere", "torus")
+
+
+def group_summary(result: CampaignResult) -> list[dict]:
+    """Per group: checks, how many must hold, the worst |z| among them, must fail / rejected, unresolved."""
+    rows = []
+    for group in _GROUP_ORDER:
+        checks = [c for c in result.checks if c.group == group]
+        if not checks:
+            continue
+        true = [c for c in checks if c.expect == "holds"]
+        false = [c for c in checks if c.expect == "fails"]
+        rows.append({
+            "group": group, "checks": len(checks), "must_hold": len(true),
+            "worst_abs_z_of_true": max((abs(c.z) for c in true), default=None),
+            "true_rejected": sum(c.rejected for c in true),
+            "must_fail": len(false), "false_rejected": sum(c.rejected for c in false),
+            "unresolved": sum(c.expect == "unresolved" for c in checks),
+        })
+    return rows
+
+
+def document_rejected_at(result: CampaignResult) -> dict[str, int | None]:
+    """For each document statement: the smallest N at which a check of it is rejected (None: never)."""
+    out: dict[str, int | None] = {}
+    for c in result.checks:
+        if c.group != "document":
+            continue
+        out.setdefault(c.label, None)
+        if c.rejected and (out[c.label] is None or c.N < out[c.label]):
+            out[c.label] = c.N
+    return out
+
+
+def runs_to_reject(result: CampaignResult, claim: str, n_samples: int) -> float | None:
+    """Runs the pooled check of ``claim`` at N would need to be rejected with the campaign's margin."""
+    for c in result.checks:
+        if c.group == "document" and c.label == claim and c.N == n_samples and c.where:
+            return c.runs_to_resolve(result.z_crit)
+    return None
+
+
+def variance_resolution(result: CampaignResult, n_samples: int = 64) -> dict[str, float]:
+    """The relative resolution of the pooled Var P at N, per basis."""
+    return {c.basis: c.resolution(result.z_crit) for c in result.checks
+            if c.group == "pooled" and c.quantity == "variance" and c.N == n_samples}
+
+
+def summary_lines(result: CampaignResult) -> list[str]:
+    head = (f"  {'group':<9} {'checks':>6} {'must hold':>9} {'worst |z|':>9} {'must fail':>9} "
+            f"{'rejected':>8} {'unresolved':>10}")
+    lines = ["Summary by group (worst |z| among the statements that must hold; rejected among those that must "
+             "fail):", head]
+    for r in group_summary(result):
+        worst = "-" if r["worst_abs_z_of_true"] is None else f"{r['worst_abs_z_of_true']:.2f}"
+        lines.append(f"  {r['group']:<9} {r['checks']:>6} {r['must_hold']:>9} {worst:>9} {r['must_fail']:>9} "
+                     f"{r['false_rejected']:>8} {r['unresolved']:>10}")
+    controls = [c for c in result.checks if c.group == "control"]
+    lines.append(f"Controls: {sum(c.rejected for c in controls)} of {len(controls)} rejected"
+                 + ("" if all(c.rejected for c in controls) else
+                    "; NOT rejected: " + ", ".join(c.label for c in controls if not c.rejected)))
+    at = document_rejected_at(result)
+    rejected = ", ".join(f"{k} at N = {n}" for k, n in at.items() if n is not None)
+    never = ", ".join(k for k, n in at.items() if n is None)
+    lines.append(f"Document statements, smallest N where rejected: {rejected}" + (f"; never: {never}" if never else ""))
+    resolution = variance_resolution(result)
+    if resolution:
+        lines.append("Var P at N = 64 (pooled) resolved to " + ", ".join(
+            f"{100 * v:.2g} % ({b})" for b, v in sorted(resolution.items())))
+    unresolved = [c for c in result.checks if c.expect == "unresolved"]
+    if unresolved:
+        where = {}
+        for c in unresolved:
+            where.setdefault(c.label, set()).add(c.N)
+        lines.append(f"Unresolved ({len(unresolved)} checks whose gap is below what these runs resolve; "
+                     "--verbose lists them): " + ", ".join(f"{k} at N = {', '.join(map(str, sorted(v)))}"
+                                                          for k, v in where.items() if not k.startswith("the ")))
+    need = runs_to_reject(result, "eq12", 1024)
+    if need is not None:
+        lines.append(f"Eq. 12 (Var = 1) at N = 1024, integer omega: its 1/N = 0.1 % gap needs about {need:.3g} "
+                     f"pooled runs to be rejected (this run: {pooled_runs_of(result)}; see --scheduler)")
     bad = [c for c in result.checks if not c.ok]
     counts = {e: sum(1 for c in result.checks if c.expect == e) for e in ("holds", "fails", "unresolved")}
-    lines += ["", f"{counts['holds']} statements that must hold, {counts['fails']} that must be rejected, "
-                  f"{counts['unresolved']} unresolved: " + ("all as expected" if not bad else
-                                                              f"{len(bad)} NOT as expected")]
-    return "\n".join(lines)
+    lines.append(f"{counts['holds']} statements that must hold, {counts['fails']} that must be rejected, "
+                 f"{counts['unresolved']} unresolved: " + ("all as expected" if not bad else
+                                                         f"{len(bad)} NOT as expected"))
+    return lines
+
+
+def pooled_runs_of(result: CampaignResult) -> int:
+    return max((c.runs for c in result.checks if c.group == "pooled"), default=0)
 
 
 def as_json(result: CampaignResult) -> dict:
     return {
         "ok": result.ok, "seed": result.seed, "runs": result.base_runs, "alpha": ALPHA,
         "z_crit": result.z_crit, "band": result.band,
+        "summary": group_summary(result),
+        "document_rejected_at_N": document_rejected_at(result),
+        "variance_resolution_N64": variance_resolution(result),
+        "eq12_runs_to_reject_at_N1024": runs_to_reject(result, "eq12", 1024),
         "checks": [
             {"group": c.group, "label": c.label, "quantity": c.quantity, "basis": c.basis, "N": c.N,
-             "omega": c.omega, "exact": c.exact, "tested": c.tested, "estimate": c.estimate, "se": c.se,
-             "z": c.z, "p": c.p, "expect": c.expect, "rejected": c.rejected, "ok": c.ok,
-             "resolution": c.resolution(result.z_crit), "outcome": outcome(c)}
+             "omega": c.omega, "where": c.where, "runs": c.runs, "exact": c.exact, "tested": c.tested,
+             "estimate": c.estimate, "se": c.se, "z": c.z, "p": c.p, "expect": c.expect, "rejected": c.rejected,
+             "ok": c.ok, "resolution": c.resolution(result.z_crit),
+             "runs_to_resolve": c.runs_to_resolve(result.z_crit), "outcome": outcome(c)}
             for c in result.checks
         ],
     }

@@ -1,0 +1,147 @@
+"""`whitenoise-verify montecarlo`: the seeded Monte Carlo campaign, locally or on a Dask cluster."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import warnings
+
+from derivations.errors import InvalidArgument
+from whitenoise_io import EXIT_DIFFERS, EXIT_OK
+
+DEFAULT_RUNS = 8000  # meets the README's goals (Var P to 1 % at N = 64) in well under a minute on 2 cores
+MAX_RUNS = 10**9
+
+
+def default_workers() -> int:
+    from numeric.cluster import cpu_count
+
+    return min(2, cpu_count())
+
+
+def _typed(name: str, convert, kind: str, check):
+    """An argparse type: convert the text, then apply the project's own check of the value."""
+
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
+        try:
+            return check(value)
+        except InvalidArgument as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return parse
+
+
+def _whole_number(text: str) -> int:
+    """'20000' or '1e9': a whole number, written either way."""
+    try:
+        return int(text)
+    except ValueError:
+        value = float(text)
+        if not (math.isfinite(value) and value == int(value)):
+            raise ValueError(text) from None
+        return int(value)
+
+
+def _runs_in_range(value: int) -> int:
+    from numeric.campaign import minimum_runs
+
+    low = minimum_runs()
+    if not low <= value <= MAX_RUNS:
+        raise InvalidArgument(f"runs={value} must be from {low} (the fewest at which every control is rejected "
+                              f"with the campaign's margin) to {MAX_RUNS}")
+    return value
+
+
+def _seed(value: int) -> int:
+    from numeric.validation import check_seed
+
+    return check_seed(value)
+
+
+def _budget(value: float) -> float:
+    from numeric.validation import check_budget
+
+    return check_budget(value)
+
+
+def _workers(value: int) -> int:
+    from numeric.validation import check_workers
+
+    return check_workers(value)
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    mc = subparsers.add_parser("montecarlo", help="check the closed forms and the document by Monte Carlo")
+    mc.add_argument("--seed", type=_typed("seed", int, "an integer", _seed), default=0,
+                    help="seed of every random stream (default 0)")
+    size = mc.add_mutually_exclusive_group()
+    size.add_argument("--runs", type=_typed("runs", _whole_number, "an integer", _runs_in_range),
+                      help=f"runs at N = 1024 for the pooled checks, 16x that for the point checks at N <= 64 "
+                           f"(default {DEFAULT_RUNS}; the minimum is derived so that every control is rejected)")
+    size.add_argument("--budget", type=_typed("budget", float, "a number of seconds", _budget),
+                      help="seconds to spend; --runs is planned from a short pilot (never below the minimum)")
+    mc.add_argument("--workers", type=_typed("workers", int, "an integer", _workers), default=None,
+                    help="local worker processes (default: 2, or 1 on one CPU); more than the CPUs here are "
+                         "capped to the CPU count with a warning; results do not depend on it")
+    mc.add_argument("--scheduler", metavar="ADDRESS",
+                    help="send the blocks to the Dask scheduler at ADDRESS (e.g. tcp://host:8786; needs the "
+                         "[dask] extra); results are bitwise those of a local run")
+    mc.add_argument("--json", action="store_true", help="print every check as JSON")
+    mc.add_argument("--verbose", action="store_true", help="print every check, not only the summary by group")
+    return mc
+
+
+def _local_workers(requested: int | None) -> int:
+    from numeric.cluster import cap_workers
+
+    if requested is None:
+        return default_workers()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        workers = cap_workers(requested)
+    for warning in caught:
+        print(f"whitenoise-verify: warning: {warning.message}", file=sys.stderr)
+    return workers
+
+
+def campaign(seed: int, runs: int, workers: int, scheduler: str | None = None):
+    """Run the campaign with the progress bar on stderr."""
+    from tqdm import tqdm
+
+    from numeric.campaign import run_campaign, work_units
+
+    with tqdm(total=work_units(runs), unit="draw", unit_scale=True, file=sys.stderr, desc="montecarlo",
+              disable=None) as bar:
+        return run_campaign(seed=seed, base_runs=runs, workers=workers, scheduler=scheduler,
+                            progress=lambda n_samples, done: bar.update(done * n_samples))
+
+
+def run(args) -> int:
+    from . import montecarlo_report
+    from .bench import plan_runs
+
+    workers = _local_workers(args.workers) if args.scheduler is None else 1
+    runs = args.runs
+    if runs is None and args.budget is not None:
+        runs, note = plan_runs(args.budget, workers)
+        print(f"whitenoise-verify: {note}", file=sys.stderr)
+    if runs is None:
+        runs = DEFAULT_RUNS
+    result = campaign(args.seed, runs, workers, args.scheduler)
+    if args.json:
+        print(json.dumps(montecarlo_report.as_json(result), indent=1))
+    else:
+        print(montecarlo_report.text(result, verbose=args.verbose))
+    return EXIT_OK if result.ok else EXIT_DIFFERS
+
+
+def run_default(verbose: bool = False) -> int:
+    """The campaign as the main command runs it: seed 0, the default runs and workers."""
+    return run(argparse.Namespace(seed=0, runs=None, budget=None, workers=None, scheduler=None, json=False,
+                                  verbose=verbose))
