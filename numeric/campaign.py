@@ -166,9 +166,10 @@ CONTROLS = (
 
 
 def default_runs(n_samples: int, base_runs: int) -> int:
-    """Runs of the point checks at N: 16 base_runs up to N = 64 (cheap, and sharpest where the residuals
-    matter), base_runs / 4 at N = 1024, where the pooled checks carry the resolution."""
-    return max(2, int(base_runs * 1024 // max(n_samples, 64) // (4 if n_samples >= 1024 else 1)))
+    """Runs of the point checks at N: 16 base_runs up to N = 8 (cheap, and sharpest where the residuals
+    matter), 4 base_runs at N = 64 and base_runs / 4 at N = 1024, where the pooled checks carry the resolution."""
+    factor = 16 if n_samples <= 8 else 4 if n_samples <= 64 else 0.25
+    return max(2, int(base_runs * factor))
 
 
 @dataclass(frozen=True)
@@ -385,14 +386,17 @@ def _side_tasks(seed: int, base_runs: int, band_repetitions: int, torus_repetiti
 
 def run_campaign(seed: int = 0, base_runs: int = 8000, band_repetitions: int = 1000, workers: int = 1,
                  progress=None, scheduler: str | None = None,
-                 torus_repetitions: int = TORUS["repetitions"]) -> CampaignResult:
-    """Every check, on ``workers`` local processes or the Dask ``scheduler``; the result depends on neither."""
+                 torus_repetitions: int = TORUS["repetitions"], beyond: bool = True) -> CampaignResult:
+    """Every check, on ``workers`` local processes or the Dask ``scheduler``; the result depends on neither.
+
+    ``beyond=False`` leaves out the band, sphere and torus groups (for quick tests of the plumbing).
+    """
     omegas = np.array(OMEGAS)
     results_by_n, pooled_by_n = {}, {}
     report = (lambda n: (lambda done: progress(n, done))) if progress else (lambda n: None)
     with cluster.executor(workers, scheduler) as pool:
-        side = [pool.submit(fn, *args) for fn, args in _side_tasks(seed, base_runs, band_repetitions,
-                                                                   torus_repetitions)]
+        tasks = _side_tasks(seed, base_runs, band_repetitions, torus_repetitions) if beyond else ()
+        side = [pool.submit(fn, *args) for fn, args in tasks]
         for n_samples in CAMPAIGN_N:
             runs = default_runs(n_samples, base_runs)
             moments = simulate(derivations.BASES, n_samples, omegas, runs, seed, pool=pool, progress=report(n_samples))

@@ -16,6 +16,7 @@ second or two.
 from __future__ import annotations
 
 import os
+import re
 import signal
 import threading
 import warnings
@@ -25,7 +26,8 @@ from contextlib import contextmanager
 
 from derivations.errors import InvalidArgument
 
-DASK_TIMEOUT_S = 5.0
+DASK_TIMEOUT_S = 3.0
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx)://)?(?:\[[0-9a-fA-F:]+\]|[^\s:/\[\]]+):\d{1,5}$")
 
 
 def cpu_count() -> int:
@@ -108,6 +110,8 @@ class _DaskExecutor:
 @contextmanager
 def dask_cluster(address: str, timeout: float = DASK_TIMEOUT_S):
     """A client of the Dask scheduler at ``address``; one-line InvalidArgument if it cannot be reached."""
+    if not isinstance(address, str) or not _ADDRESS.match(address):
+        raise InvalidArgument(f"scheduler={address!r} must be a Dask scheduler address such as tcp://host:8786")
     try:
         from dask.distributed import Client
     except ImportError:

@@ -50,8 +50,7 @@ def turns_from_parts(omega: np.ndarray, parts) -> np.ndarray:
     shift, m_hi, m_lo, x = parts
     w = np.ldexp(omega, shift)  # only scaled down: no overflow; underflow only where |omega x| < 2^-969
     g = w - np.rint(w)  # exact, in [-1/2, 1/2]
-    mantissa = m_hi + m_lo
-    p = g * mantissa
+    p = g * (m_hi + m_lo)
     g_hi, g_lo = _split(g)
     err = ((g_hi * m_hi - p) + g_hi * m_lo + g_lo * m_hi) + g_lo * m_lo
     product = omega * x  # the plain product: within 2^-53 relative of omega x, so exact enough when small
@@ -137,12 +136,17 @@ GRID_EPS = 1e-12
 """finufft's requested relative precision for the integer grid."""
 
 
-def grid_sums(basis: str, samples: np.ndarray, k_max: int, eps: float = GRID_EPS) -> np.ndarray:
-    """F(k) for k = 0..k_max for each run, by finufft type 1 (one plan, new points per run)."""
+def grid_plan(k_max: int, eps: float = GRID_EPS):
+    """finufft's type-1 plan for the modes -k_max..k_max (reusable: new points per run)."""
     import finufft
 
+    return finufft.Plan(1, (2 * k_max + 1,), n_trans=1, eps=eps, isign=-1, nthreads=1, modeord=0)
+
+
+def grid_sums(basis: str, samples: np.ndarray, k_max: int, eps: float = GRID_EPS, plan=None) -> np.ndarray:
+    """F(k) for k = 0..k_max for each run, by finufft type 1 (one plan, new points per run)."""
     runs, n_samples = samples.shape
-    plan = finufft.Plan(1, (2 * k_max + 1,), n_trans=1, eps=eps, isign=-1, nthreads=1, modeord=0)
+    plan = grid_plan(k_max, eps) if plan is None else plan
     # real basis: sqrt 2 sum cos(2 pi k x) = sqrt 2 Re F_complex(k)
     strengths = np.ones(n_samples, dtype=np.complex128)
     out = np.empty((runs, k_max + 1), dtype=np.complex128)

@@ -23,7 +23,7 @@ from derivations import BASES, document_step
 
 from . import cluster, validation
 from .estimators import Moments
-from .kernels import _rows_per_chunk, fractional_turns
+from .kernels import _rows_per_chunk, sample_parts, turns_from_parts
 from .streams import stream
 
 # Per-run columns, per frequency, in this order.
@@ -68,7 +68,8 @@ def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, se
     parts: dict[str, list[np.ndarray]] = {b: [] for b in bases}
     for start in range(0, size, rows):
         chunk = samples[start:start + rows]
-        angle = 2.0 * np.pi * fractional_turns(omegas[None, :, None], chunk[:, None, :])
+        per_sample = tuple(p[:, None, :] for p in sample_parts(chunk))  # once per sample, not per frequency
+        angle = 2.0 * np.pi * turns_from_parts(omegas[None, :, None], per_sample)
         cos, sin = np.cos(angle), np.sin(angle)
         for basis in bases:
             if basis == "complex":
@@ -82,12 +83,10 @@ def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, se
     return out
 
 
-def _blocks_task(bases, n_samples, omegas, seed, blocks) -> tuple[int, dict[str, Moments]]:
-    """Runs done and the blocks' moments merged in block order (the fold ``merge_streamed`` continues)."""
-    merged = None
-    for b, size in blocks:
-        merged = merge_into(merged, block_moments(bases, n_samples, omegas, seed, b, size))
-    return sum(size for _, size in blocks), merged
+def _blocks_task(bases, n_samples, omegas, seed, blocks) -> tuple[int, list[dict[str, Moments]]]:
+    """Runs done and each block's moments, for ``merge_streamed`` to fold one block at a time, in order."""
+    return sum(size for _, size in blocks), [block_moments(bases, n_samples, omegas, seed, b, size)
+                                             for b, size in blocks]
 
 
 def merge_into(total: dict[str, Moments] | None, part: dict[str, Moments]) -> dict[str, Moments]:
@@ -115,10 +114,12 @@ def _grouped(plan, size: int):
 
 
 def merge_streamed(pool, calls, progress=None) -> dict[str, Moments]:
-    """Fold the (runs, moments) results of ``calls`` in order, a bounded number in flight, nothing kept per block."""
+    """Fold the (runs, [moments per block]) results of ``calls`` block by block, in order, a bounded number
+    in flight, nothing kept per block: the same left fold whatever the grouping of blocks into calls."""
     total = None
-    for runs_done, moments in cluster.ordered_results(pool, calls, cluster.window_for(pool)):
-        total = merge_into(total, moments)
+    for runs_done, blocks in cluster.ordered_results(pool, calls, cluster.window_for(pool)):
+        for moments in blocks:
+            total = merge_into(total, moments)
         if progress is not None:
             progress(runs_done)
     return total

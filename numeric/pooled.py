@@ -45,7 +45,7 @@ def frequencies(basis: str, k_max: int = POOL_K) -> np.ndarray:
     return np.arange(1, k_max + 1, dtype=float) if basis == "complex" else np.arange(1, 2 * k_max + 1) / 2.0
 
 
-def _block(n_samples: int, seed: int, block: int, size: int, k_max: int) -> tuple[int, dict[str, Moments]]:
+def _block(n_samples: int, seed: int, block: int, size: int, k_max: int) -> tuple[int, list[dict[str, Moments]]]:
     import finufft
 
     samples = stream(seed, 6, n_samples, block).random((size, n_samples))
@@ -64,7 +64,7 @@ def _block(n_samples: int, seed: int, block: int, size: int, k_max: int) -> tupl
     for basis, p in per_basis.items():
         a, b = p.mean(axis=1), (p * p).mean(axis=1)
         out[basis] = Moments.of(np.stack([a, b, a * b], axis=1))
-    return size, out
+    return size, [out]
 
 
 @dataclass(frozen=True)

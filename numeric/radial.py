@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import validation
-from .kernels import grid_sums
+from .kernels import grid_plan, grid_sums
 from .streams import stream
 
 
@@ -51,10 +51,13 @@ def band_measurements(bases, n_samples: int, runs_k: int, k_low: int, k_high: in
         raise validation.InvalidArgument(f"band {k_low}..{k_high} must satisfy 1 <= low < high")
     means = {b: np.empty(repetitions) for b in bases}
     anis = {b: np.empty(repetitions) for b in bases}
+    plan = grid_plan(k_high)
     for rep in range(repetitions):
         samples = _point_sets(seed, n_samples, rep, runs_k)
+        sums = grid_sums("complex", samples, k_high, plan=plan)  # one transform serves both bases
         for basis in bases:
-            spectrum = (np.abs(grid_sums(basis, samples, k_high)) ** 2 / n_samples).mean(axis=0)[k_low:]
+            f = sums if basis == "complex" else np.sqrt(2.0) * sums.real
+            spectrum = (np.abs(f) ** 2 / n_samples).mean(axis=0)[k_low:]
             band_mean = spectrum.mean()
             means[basis][rep] = band_mean
             anis[basis][rep] = spectrum.var(ddof=1) / band_mean**2

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from functools import cache
 
+import mpmath
 import numpy as np
 import sympy as sp
 
@@ -51,12 +52,15 @@ def simulate_vectors(basis: str, n_samples: int, runs: int, seed: int, vectors=V
 
 
 @cache
-def exact_moments(basis: str, n_samples: int, w1: float, w2: float) -> tuple[float, float]:
-    """(E[P], Var P) from the closed forms, at 30 digits."""
+def _compiled(basis: str):
     from derivations.torus import omega1, omega2, torus_moments
 
-    mean, second = torus_moments(basis)
-    point = {omega1: sp.Float(w1, 30), omega2: sp.Float(w2, 30), N_symbol: n_samples}
-    m = complex(sp.N(mean.subs(point), 30)).real
-    s = complex(sp.N(second.subs(point), 30)).real
-    return m, s - m * m
+    mean, second = torus_moments(basis)  # derived once per basis (the induction engine: seconds)
+    return sp.lambdify((omega1, omega2, N_symbol), (mean, second), modules="mpmath")
+
+
+def exact_moments(basis: str, n_samples: int, w1: float, w2: float) -> tuple[float, float]:
+    """(E[P], Var P) from the closed forms, at 30 digits."""
+    with mpmath.workdps(30):
+        mean, second = (mpmath.re(v) for v in _compiled(basis)(mpmath.mpf(w1), mpmath.mpf(w2), n_samples))
+        return float(mean), float(second - mean * mean)
