@@ -1,4 +1,4 @@
-"""The default Monte Carlo campaign, run once through the command line."""
+"""The default Monte Carlo campaign, run once through the command line (the only full campaign of the suite)."""
 
 import dataclasses
 import io
@@ -11,6 +11,25 @@ import pytest
 
 from numeric.campaign import holm
 from whitenoise_verify.cli import main
+
+
+def test_montecarlo_text_summary_and_verbose_table(capsys):
+    """Plumbing, at a tiny size through the report functions: a header row, the summary, --verbose."""
+    from numeric.campaign import run_campaign
+    from whitenoise_verify.montecarlo_report import text
+
+    result = run_campaign(seed=1, base_runs=30, beyond=False)
+    short, full = text(result), text(result, verbose=True)
+    assert "Summary by group" in short and "estimate +- SE" not in short
+    assert len(short.splitlines()) < 40 < len(full.splitlines())
+    assert "  check  " in full and "estimate +- SE" in full and "outcome" in full
+
+
+def test_workers_above_cpu_count_warn_and_cap():
+    from whitenoise_verify.montecarlo_command import _local_workers
+
+    import numeric.cluster as cluster
+    assert _local_workers(cluster.cpu_count() + 3) == cluster.cpu_count()
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +64,36 @@ def test_document_statements_hold_where_exact_and_fail_where_false(campaign):
     assert by("eq16", "real", 8, 0.3)["rejected"]          # "the same with Eq. 5" is false off integers
     assert not by("eq18", "real", 8, 1.5)["rejected"]     # S = 3 - 3/(2N) holds at half-integers
     assert by("eq12", "complex", 4, 7.0)["rejected"]      # Var = 1 only as N -> oo
+    assert by("eq16", "real", 64, 0.25)["expect"] == "holds"  # the real residual is Eq. 6's at odd quarters
+    assert by("eq16", "real", 8, 1.75)["expect"] == "holds" and not by("eq16", "real", 8, 1.75)["rejected"]
+
+
+def test_pooled_checks_resolve_the_documents_1_over_N_terms(campaign):
+    """Goals: Var P resolved to 1 % at N = 64; Eq. 12 and Eq. 19 rejected there at integer omega."""
+    _, report = campaign
+    pooled = [c for c in report["checks"] if c["group"] == "pooled"]
+    assert len(pooled) == 18 and all(c["ok"] and c["where"] for c in pooled)
+    assert all(v <= 0.01 for v in report["variance_resolution_N64"].values())
+    doc = {(c["label"], c["N"]): c for c in report["checks"] if c["group"] == "document" and c["where"]}
+    for claim in ("eq12", "eq19"):
+        assert doc[(claim, 64)]["expect"] == "fails" and doc[(claim, 64)]["rejected"], claim
+        assert doc[(claim, 1024)]["expect"] == "unresolved"
+    assert report["document_rejected_at_N"]["eq12"] == 1
+    need = report["eq12_runs_to_reject_at_N1024"]
+    assert 1e5 < need < 1e8  # about 1e6 pooled runs: a cluster's job, not the default's
+
+
+def test_torus_vectors_hold_for_both_bases(campaign):
+    _, report = campaign
+    vectors = [c for c in report["checks"] if c["group"] == "torus" and c["where"].startswith("omega = (")]
+    assert len(vectors) == 40 and {c["basis"] for c in vectors} == {"complex", "cos-cos"}
+    assert all(c["ok"] and not c["rejected"] for c in vectors)
+
+
+def test_summary_by_group_counts_every_check(campaign):
+    _, report = campaign
+    assert sum(r["checks"] for r in report["summary"]) == len(report["checks"])
+    assert all(r["true_rejected"] == 0 and r["false_rejected"] == r["must_fail"] for r in report["summary"])
 
 
 def test_band_levels_are_the_exact_ones_not_the_documents(campaign):
@@ -77,9 +126,12 @@ def test_a_wrong_exact_value_would_be_rejected():
     (["montecarlo", "--seed", "x"], "seed='x' is not an integer"),
     (["montecarlo", "--budget", "-3"], "budget=-3.0 must be a positive"),
     (["montecarlo", "--budget", "nan"], "budget=nan must be a positive"),
-    (["montecarlo", "--runs", "0"], "runs=0 must be from 100"),
-    (["montecarlo", "--runs", "5"], "runs=5 must be from 100"),
-    (["montecarlo", "--runs", "100", "--budget", "5"], "not allowed with argument"),
+    (["montecarlo", "--runs", "0"], "runs=0 must be from"),
+    (["montecarlo", "--runs", "5"], "(the fewest at which every control is rejected"),
+    (["montecarlo", "--runs", "1.5e3x"], "runs='1.5e3x' is not an integer"),
+    (["montecarlo", "--runs", "2e9"], "to 1000000000"),
+    (["montecarlo", "--scheduler", "not an address"], "must be a Dask scheduler address"),
+    (["montecarlo", "--runs", "2000", "--budget", "5"], "not allowed with argument"),
     (["montecarlo", "--workers", "0"], "0 must be an integer >= 1"),
 ])
 def test_montecarlo_usage_errors(argv, needle):
@@ -89,8 +141,28 @@ def test_montecarlo_usage_errors(argv, needle):
     assert len(lines) == 1 and needle in lines[0], done.stderr
 
 
-def test_budget_plans_more_runs_for_more_seconds():
+def test_budget_plans_at_least_the_minimum_and_says_so():
+    from numeric.campaign import minimum_runs
     from whitenoise_verify.bench import plan_runs
 
-    small, large = plan_runs(10, 1), plan_runs(100, 1)
-    assert 100 <= small < large
+    runs, note = plan_runs(1, 1)
+    assert runs == minimum_runs() and "minimum" in note
+    more, note = plan_runs(10**5, 2)
+    assert more > runs and "--runs" in note
+
+
+def test_minimum_runs_rejects_every_control_with_the_margin():
+    """At the derived minimum each control that scales with --runs clears z_crit + margin (pilot seed)."""
+    import numpy as np
+
+    import derivations
+    from numeric.campaign import (CONTROLS, FAMILY_BOUND, OMEGAS, POWER_MARGIN, _control_checks, critical_z,
+                                  default_runs, minimum_runs, result_from_moments, simulate)
+
+    base = minimum_runs()
+    runs = default_runs(4, base)
+    assert {c[3] for c in CONTROLS} == {4}  # every control that scales with --runs sits at N = 4
+    moments = simulate(derivations.BASES, 4, np.array(OMEGAS), runs, seed=77)
+    results = {4: {b: result_from_moments(b, 4, np.array(OMEGAS), runs, 77, m) for b, m in moments.items()}}
+    for c in _control_checks(results):
+        assert abs(c.z) > critical_z(FAMILY_BOUND) + POWER_MARGIN - 1, (c.label, c.z)  # 1: this seed's own noise

@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from functools import cache
 
 
 def symbolic_cold_run(repeat: int) -> list[float]:
@@ -33,25 +34,49 @@ def _rate(fn, evaluations: int, min_seconds: float = 0.5) -> float:
 
 
 def kernel_throughput(n_samples: int = 1000, n_frequencies: int = 1000, runs: int = 4) -> list[str]:
-    """Sample x frequency evaluations per second of the naive sum and of each kernel, one run."""
+    """Sample x frequency evaluations per second: the naive sum, the direct twin, the public periodogram."""
     import numpy as np
 
-    from numeric.kernels import grid_periodogram, naive_periodogram, periodogram
+    from numeric.kernels import direct_periodogram, grid_periodogram, naive_periodogram, periodogram
 
     rng = np.random.default_rng(0)
     samples = rng.random((runs, n_samples))
-    grid = np.arange(n_frequencies, dtype=np.float64)
-    evaluations = runs * n_samples * n_frequencies
-    rates = {
-        "naive numpy sum of exponentials": _rate(lambda: naive_periodogram("complex", samples, grid), evaluations),
-        "direct kernel, exact phase (any real omega)": _rate(lambda: periodogram("complex", samples, grid), evaluations),
-        "grid kernel, finufft (integer omega)": _rate(
-            lambda: grid_periodogram("complex", samples, n_frequencies - 1), evaluations),
+    grids = {
+        "integers 0..999": np.arange(n_frequencies, dtype=np.float64),
+        "progression 3 + 0.37 k": 3 + 0.37 * np.arange(n_frequencies),
+        "arbitrary reals in [0, 1000)": rng.random(n_frequencies) * 1000,
+        "arbitrary reals near 1e12": 1e12 + rng.random(n_frequencies) * 1000,
     }
-    naive = rates["naive numpy sum of exponentials"]
-    lines = [f"kernel throughput at N = {n_samples} samples, {n_frequencies} frequencies, complex basis:"]
-    lines += [f"  {name:<46} {rate:10.3g} evaluations/s  ({rate / naive:6.1f} x naive)" for name, rate in rates.items()]
+    evaluations = runs * n_samples * n_frequencies
+    naive = _rate(lambda: naive_periodogram("complex", samples, grids["integers 0..999"]), evaluations)
+    rates = {"naive numpy sum of exponentials (no phase care)": naive,
+             "direct exact-phase sum (the slow twin)": _rate(
+                 lambda: direct_periodogram("complex", samples, grids["arbitrary reals in [0, 1000)"]), evaluations)}
+    for name, omegas in grids.items():
+        rates[f"periodogram, {name}"] = _rate(lambda: periodogram("complex", samples, omegas), evaluations)
+    rates["grid_periodogram (finufft, k = 0..999)"] = _rate(
+        lambda: grid_periodogram("complex", samples, n_frequencies - 1), evaluations)
+    lines = [f"kernel throughput at N = {n_samples} samples, {n_frequencies} frequencies, {runs} runs, complex basis:"]
+    lines += [f"  {name:<50} {rate:10.3g} evaluations/s  ({rate / naive:6.1f} x naive)" for name, rate in rates.items()]
     return lines
+
+
+def campaign_figures(workers: int = 2) -> list[str]:
+    """Wall time of the default campaign with ``workers`` and what it resolves."""
+    from numeric.campaign import run_campaign
+
+    from .montecarlo_command import DEFAULT_RUNS
+    from .montecarlo_report import runs_to_reject, variance_resolution
+
+    start = time.perf_counter()
+    result = run_campaign(seed=0, base_runs=DEFAULT_RUNS, workers=workers)
+    wall = time.perf_counter() - start
+    resolution = variance_resolution(result)
+    return [f"default montecarlo campaign (--runs {DEFAULT_RUNS}, {workers} workers, seed 0): {wall:.1f} s wall, "
+            f"{'all as expected' if result.ok else 'NOT as expected'}",
+            "  Var P at N = 64 (pooled) resolved to " + ", ".join(
+                f"{100 * v:.2f} % ({b})" for b, v in sorted(resolution.items())),
+            f"  Eq. 12 at N = 1024 would need about {runs_to_reject(result, 'eq12', 1024):.3g} pooled runs"]
 
 
 def _timed(fn, *args) -> float:
@@ -81,32 +106,42 @@ def _scalable_parts(base_runs: int) -> None:
         simulate_modes(campaign.SPHERE_MODES, n, 4 * base_runs, 0)
 
 
+@cache
+def _cost_model() -> dict[str, float]:
+    """Seconds of the campaign's parts, from timed pilots (cached: one model per process)."""
+    from numeric import campaign
+
+    small = dict(band=25, torus=50)
+    pilot = _timed(lambda: campaign.run_campaign(0, 64, band_repetitions=small["band"], workers=1,
+                                                 torus_repetitions=small["torus"]))
+    low, high = _timed(_scalable_parts, 64), _timed(_scalable_parts, 320)
+    torus = _timed(campaign._torus_checks, 0, small["torus"]) * campaign.TORUS["repetitions"] / small["torus"]
+    band = _timed(campaign._band_checks, 0, small["band"]) * 1000 / small["band"]
+    return dict(per_run=max(high - low, 1e-9) / (320 - 64), torus=torus, band=band,
+                setup=max(pilot - low - torus * small["torus"] / campaign.TORUS["repetitions"], 0.0) * 0.5)
+
+
 def plan_runs(budget: float, workers: int, max_runs: int = 10**9) -> tuple[int, str]:
     """--runs that fits the whole campaign into ``budget`` seconds, and a line saying what was planned.
 
-    Timed pilots: the campaign at a small size (which also warms every cache the real run
-    uses), the parts that grow with --runs at two sizes (their slope), and the fixed-size
-    torus rings and band at a fraction of their size.  Never below ``minimum_runs()``.
+    Timed pilots (``_cost_model``): the campaign at a small size (which also warms every cache
+    the real run uses; half its set-up is counted again), the parts that grow with --runs at
+    two sizes (their slope), and the fixed-size torus rings and band at a fraction of their
+    size.  Never below ``minimum_runs()``, and it says so.
     """
     from numeric import campaign
 
     start = time.perf_counter()
     minimum = campaign.minimum_runs()
-    small = dict(band=25, torus=50)
-    pilot = _timed(lambda: campaign.run_campaign(0, 64, band_repetitions=small["band"], workers=1,
-                                                 torus_repetitions=small["torus"]))
-    low, high = _timed(_scalable_parts, 64), _timed(_scalable_parts, 320)
-    per_run = max(high - low, 1e-9) / (320 - 64)
-    torus = _timed(campaign._torus_checks, 0, small["torus"]) * campaign.TORUS["repetitions"] / small["torus"]
-    band = _timed(campaign._band_checks, 0, small["band"]) * 1000 / small["band"]
-    setup = max(pilot - low - (torus * small["torus"] / campaign.TORUS["repetitions"]), 0.0) * 0.5  # caches warm now
+    cost = _cost_model()
     spent = time.perf_counter() - start
-    usable = max(1, workers) * 0.9  # 0.9: workers do not scale perfectly
-    runs = int(((budget - spent - setup) * usable - torus - band) / per_run)
+    usable = max(1, workers) * 0.75  # 0.75: workers do not scale perfectly on a shared machine (measured)
+    fixed = cost["torus"] + cost["band"]
 
     def predicted(r: int) -> float:
-        return spent + setup + max(torus, (torus + band + per_run * r) / usable)
+        return spent + cost["setup"] + max(cost["torus"], (fixed + cost["per_run"] * r) / usable)
 
+    runs = int(((budget - spent - cost["setup"]) * usable - fixed) / cost["per_run"])
     if runs < minimum:
         return minimum, (f"budget {budget:g} s is below the shortest campaign that rejects every control: "
                          f"planning the minimum --runs {minimum} (about {predicted(minimum):.0f} s)")
@@ -114,20 +149,40 @@ def plan_runs(budget: float, workers: int, max_runs: int = 10**9) -> tuple[int, 
     return runs, f"budget {budget:g} s: --runs {runs} (about {predicted(runs):.0f} s, planning included)"
 
 
-_RSS_PROBE = """
-import resource, numpy as np
-from numeric.campaign import OMEGAS
-from numeric.montecarlo import simulate
-simulate(("complex", "real"), {n}, np.array(OMEGAS), {runs}, seed=0, workers={workers})
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
-"""
+def huge_run_memory(seconds: float = 20.0, workers: int = 2) -> list[str]:
+    """Peak RSS (main process and workers) of 'montecarlo --runs 1e9' over its first seconds, then SIGINT."""
+    import os
+    import signal
+
+    process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
+                                "--workers", str(workers)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    peak, start = 0, time.perf_counter()
+    try:
+        while time.perf_counter() - start < seconds and process.poll() is None:
+            time.sleep(0.5)
+            peak = max(peak, _tree_rss_kib(process.pid))
+        stop = time.perf_counter()
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=30)
+        ended = time.perf_counter() - stop
+    finally:
+        if process.poll() is None:
+            os.kill(process.pid, signal.SIGKILL)
+    return [f"'montecarlo --runs 1e9 --workers {workers}': peak RSS {peak / 1024:.0f} MiB (all processes) over its "
+            f"first {seconds:g} s; SIGINT ended it in {ended:.2f} s"]
 
 
-def peak_memory(n_samples: int = 1024, run_counts: tuple[int, ...] = (2000, 8000)) -> list[str]:
-    """Peak RSS of a fresh process simulating the campaign's frequencies, for growing run counts."""
-    lines = [f"peak memory of the Monte Carlo at N = {n_samples}, 9 frequencies, both bases:"]
-    for runs in run_counts:
-        out = subprocess.run([sys.executable, "-c", _RSS_PROBE.format(n=n_samples, runs=runs)],
-                             capture_output=True, text=True, check=True).stdout
-        lines.append(f"  {runs:>7} runs: {int(out.split()[-1]) / 1024:6.0f} MiB peak RSS")
-    return lines
+def _tree_rss_kib(pid: int) -> int:
+    total = 0
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as f:
+            pids = [pid, *map(int, f.read().split())]
+    except OSError:
+        pids = [pid]
+    for p in pids:
+        try:
+            with open(f"/proc/{p}/status") as status:
+                total += next(int(line.split()[1]) for line in status if line.startswith("VmRSS:"))
+        except (OSError, StopIteration):
+            pass
+    return total
