@@ -7,10 +7,11 @@ and are merged in that order, so a result is bitwise the same on one process, W
 processes or a cluster, and memory does not grow with the number of blocks.
 
 Interrupts: worker processes ignore SIGINT (a Ctrl-C reaches the whole process
-group; only the main process should act on it), and while a local pool is open a
-SIGTERM to the main process raises ``KeyboardInterrupt`` there too; either way the
-pool's processes are terminated, not waited for, so the command ends within a
-second or two.
+group; only the main process should act on it) and die with the main process
+(PR_SET_PDEATHSIG on Linux); while a local pool is open a SIGTERM to the main
+process raises ``KeyboardInterrupt`` there too; either way the workers are
+terminated, not waited for, and no helper thread is left to join, so the command
+ends within a second or two.
 """
 
 from __future__ import annotations
@@ -21,7 +22,6 @@ import signal
 import threading
 import warnings
 from collections import deque
-from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 
 from derivations.errors import InvalidArgument
@@ -62,38 +62,137 @@ class SerialExecutor:
         return _Deferred(fn, args)
 
 
-def _worker_start() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _die_with_parent() -> None:
+    """Linux: end this worker when the main process dies, even by SIGKILL (no orphans computing on)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the main process's terminate() still applies
+        pass
+
+
+def _worker_loop(conn) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a Ctrl-C is the main process's to handle
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
+    while True:
+        try:
+            task = conn.recv()
+        except (EOFError, OSError):
+            return
+        if task is None:
+            return
+        fn, args = task
+        try:
+            outcome = (True, fn(*args))
+        except Exception as error:  # handed to the main process, which raises it
+            outcome = (False, error)
+        conn.send(outcome)
+
+
+class _Future:
+    def __init__(self, pool: "LocalPool", index: int):
+        self._pool, self._index = pool, index
+
+    def result(self):
+        return self._pool.result_of(self._index)
+
+
+class LocalPool:
+    """Worker processes fed one task at a time over pipes, without helper threads.
+
+    concurrent.futures' pool needs its manager and feeder threads joined at exit, and they
+    can hang when workers are terminated mid-transfer; here nothing but the main thread
+    waits, so terminating the workers always ends everything.
+    """
+
+    def __init__(self, workers: int):
+        import multiprocessing
+
+        context = multiprocessing.get_context("fork" if hasattr(os, "fork") else "spawn")
+        self._workers = []
+        for _ in range(workers):
+            parent, child = context.Pipe()
+            process = context.Process(target=_worker_loop, args=(child,), daemon=True)
+            process.start()
+            child.close()
+            self._workers.append((process, parent))
+        self.size = workers
+        self._waiting: deque = deque()
+        self._busy: dict = {}
+        self._done: dict = {}
+        self._next = 0
+
+    def submit(self, fn, *args) -> _Future:
+        index, self._next = self._next, self._next + 1
+        self._waiting.append((index, fn, args))
+        self._dispatch()
+        return _Future(self, index)
+
+    def _dispatch(self) -> None:
+        for _, conn in self._workers:
+            if conn not in self._busy and self._waiting:
+                index, fn, args = self._waiting.popleft()
+                conn.send((fn, args))
+                self._busy[conn] = index
+
+    def result_of(self, index: int):
+        from multiprocessing.connection import wait
+
+        while index not in self._done:
+            assert self._busy, "a result was asked for that was never submitted"
+            for conn in wait(list(self._busy)):
+                try:
+                    outcome = conn.recv()
+                except (EOFError, OSError):
+                    raise RuntimeError("a worker process died (killed, or out of memory)") from None
+                self._done[self._busy.pop(conn)] = outcome
+            self._dispatch()
+        ok, value = self._done.pop(index)
+        if not ok:
+            raise value
+        return value
+
+    def close(self) -> None:
+        for process, conn in self._workers:
+            try:
+                conn.send(None)
+            except OSError:
+                pass
+        for process, _ in self._workers:
+            process.join(timeout=5)
+        self.terminate()
+
+    def terminate(self) -> None:
+        for process, _ in self._workers:
+            if process.is_alive():
+                process.terminate()
+        for process, conn in self._workers:
+            process.join(timeout=1.0)
+            if process.is_alive():
+                process.kill()
+                process.join()
+            conn.close()
 
 
 def _raise_interrupt(signum, frame):
     raise KeyboardInterrupt(f"signal {signum}")
 
 
-def _terminate(pool: ProcessPoolExecutor) -> None:
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        process.terminate()
-    for process in processes:
-        process.join(timeout=1.0)
-        if process.is_alive():
-            process.kill()
-
-
 @contextmanager
 def local_pool(workers: int):
-    """A process pool that is terminated, not drained, when anything (an interrupt included) goes wrong."""
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_start)
+    """Worker processes that are terminated, not drained, when anything (an interrupt included) goes wrong."""
     in_main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _raise_interrupt) if in_main else None
     try:
-        yield pool
-    except BaseException:
-        _terminate(pool)
-        raise
-    else:
-        pool.shutdown(wait=True)
+        pool = LocalPool(workers)
+        try:
+            yield pool
+        except BaseException:
+            pool.terminate()
+            raise
+        pool.close()
     finally:
         if in_main:
             signal.signal(signal.SIGTERM, previous)
@@ -159,4 +258,4 @@ def window_for(pool) -> int:
     if isinstance(pool, _DaskExecutor):
         workers = sum(w.get("nthreads", 1) for w in pool.client.scheduler_info().get("workers", {}).values())
         return max(4, 3 * workers)
-    return max(4, 3 * pool._max_workers)
+    return max(4, 3 * pool.size)

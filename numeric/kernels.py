@@ -103,9 +103,6 @@ def direct_sums(basis: str, samples: np.ndarray, omegas: np.ndarray) -> np.ndarr
     return out
 
 
-sums_direct = direct_sums  # the name the Monte Carlo blocks used
-
-
 def direct_periodogram(basis: str, samples, omegas) -> np.ndarray:
     """P by the direct exact-phase sum only: the slow reference twin of ``periodogram``."""
     basis, samples, omegas = _checked(basis, samples, omegas)

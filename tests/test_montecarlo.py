@@ -80,6 +80,10 @@ BAD = [
     (lambda: monte_carlo("complex", 3, [1.0], 10, seed=2**64), "seed=18446744073709551616"),
     (lambda: monte_carlo("complex", 10**9, [1.0] * 50, 10), "over the 1 GiB limit"),
     (lambda: monte_carlo("imag", 3, [1.0], 10), "basis='imag'"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, workers=0), "workers=0 must be an integer >= 1"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, workers="2"), "workers='2' must be an integer"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, chunk_blocks=0), "chunk_blocks=0 must be an integer >= 1"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, scheduler="no address"), "must be a Dask scheduler address"),
 ]
 
 
