@@ -141,8 +141,10 @@ def _alive(pid: int) -> bool:
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_huge_run_stays_bounded_and_a_signal_ends_it_and_its_workers(signum):
     """--runs 1e9 on 2 workers: memory stays flat below 1 GiB; a signal ends everything within 2 s."""
+    # SIGINT back to default in the child: a background job (CI under nohup, say) inherits it ignored
     process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
-                                "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                                "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline, workers, peak = time.monotonic() + 60, [], 0
         while time.monotonic() < deadline and len(workers) < 2:

@@ -155,7 +155,8 @@ def huge_run_memory(seconds: float = 20.0, workers: int = 2) -> list[str]:
     import signal
 
     process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
-                                "--workers", str(workers)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                "--workers", str(workers)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               preexec_fn=_default_sigint)
     peak, start = 0, time.perf_counter()
     try:
         while time.perf_counter() - start < seconds and process.poll() is None:
@@ -170,6 +171,13 @@ def huge_run_memory(seconds: float = 20.0, workers: int = 2) -> list[str]:
             os.kill(process.pid, signal.SIGKILL)
     return [f"'montecarlo --runs 1e9 --workers {workers}': peak RSS {peak / 1024:.0f} MiB (all processes) over its "
             f"first {seconds:g} s; SIGINT ended it in {ended:.2f} s"]
+
+
+def _default_sigint() -> None:
+    """A shell's background job inherits SIGINT ignored, and Python then keeps it ignored: undo that."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _tree_rss_kib(pid: int) -> int:

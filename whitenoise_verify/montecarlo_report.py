@@ -71,7 +71,7 @@ def text(result: CampaignResult, verbose: bool = False) -> str:
 
 def _title(result: CampaignResult) -> str:
     return (f"Monte Carlo campaign: seed {result.seed}, --runs {result.base_runs} (pooled runs at N = 8, 64, 1024; "
-            f"16x that for the point checks at N <= 64), "
+            f"point checks at 16x that up to N = 8, 4x at N = 64, 1/4 at N = 1024), "
              f"{len(result.checks)} checks, Holm-Bonferroni at family-wise error {ALPHA:g} "
              f"(first critical |z| = {result.z_crit:.2f}); 'resolves' is the smallest relative deviation "
              f"from the exact value that the check would detect.")
@@ -138,16 +138,32 @@ def group_summary(result: CampaignResult) -> list[dict]:
     return rows
 
 
-def document_rejected_at(result: CampaignResult) -> dict[str, int | None]:
-    """For each document statement: the smallest N at which a check of it is rejected (None: never)."""
+def _at_integer_omega(c: Check) -> bool:
+    return bool(c.where) or (c.omega is not None and c.omega != 0 and float(c.omega).is_integer())
+
+
+def document_rejected_at(result: CampaignResult, integer_omega: bool = False) -> dict[str, int | None]:
+    """For each document statement: the smallest N at which a check of it is rejected (None: never);
+    with ``integer_omega``, among its checks at nonzero integer omega (pooled ones included) only."""
     out: dict[str, int | None] = {}
     for c in result.checks:
-        if c.group != "document":
+        if c.group != "document" or (integer_omega and not _at_integer_omega(c)):
             continue
         out.setdefault(c.label, None)
         if c.rejected and (out[c.label] is None or c.N < out[c.label]):
             out[c.label] = c.N
     return out
+
+
+def rejected_integer_N(result: CampaignResult) -> dict[str, list[int]]:
+    """For each document statement, every N at which a check of it at nonzero integer omega is rejected."""
+    out: dict[str, set] = {}
+    for c in result.checks:
+        if c.group == "document" and _at_integer_omega(c):
+            out.setdefault(c.label, set())
+            if c.rejected:
+                out[c.label].add(c.N)
+    return {k: sorted(v) for k, v in out.items()}
 
 
 def runs_to_reject(result: CampaignResult, claim: str, n_samples: int) -> float | None:
@@ -181,6 +197,9 @@ def summary_lines(result: CampaignResult) -> list[str]:
     rejected = ", ".join(f"{k} at N = {n}" for k, n in at.items() if n is not None)
     never = ", ".join(k for k, n in at.items() if n is None)
     lines.append(f"Document statements, smallest N where rejected: {rejected}" + (f"; never: {never}" if never else ""))
+    every = rejected_integer_N(result)
+    lines.append("  at nonzero integer omega (pooled included), rejected at: " + "; ".join(
+        f"{k} N = {', '.join(map(str, ns))}" for k, ns in every.items() if ns))
     resolution = variance_resolution(result)
     if resolution:
         lines.append("Var P at N = 64 (pooled) resolved to " + ", ".join(
@@ -215,6 +234,8 @@ def as_json(result: CampaignResult) -> dict:
         "z_crit": result.z_crit, "band": result.band,
         "summary": group_summary(result),
         "document_rejected_at_N": document_rejected_at(result),
+        "document_rejected_at_N_integer_omega": document_rejected_at(result, integer_omega=True),
+        "document_rejected_N_integer_omega": rejected_integer_N(result),
         "variance_resolution_N64": variance_resolution(result),
         "eq12_runs_to_reject_at_N1024": runs_to_reject(result, "eq12", 1024),
         "checks": [
