@@ -34,7 +34,7 @@ import derivations
 from derivations.claims.complex_basis import EQ6_RESIDUAL
 from derivations.claims.notation import Delta_rem
 
-from . import cluster
+from . import cluster, validation
 from .exact import exact_expression
 from .montecarlo import result_from_moments, simulate
 from .pooled import POOL_K, pooled_block_runs, simulate_pooled
@@ -391,6 +391,8 @@ def run_campaign(seed: int = 0, base_runs: int = 8000, band_repetitions: int = 1
 
     ``beyond=False`` leaves out the band, sphere and torus groups (for quick tests of the plumbing).
     """
+    seed, base_runs = validation.check_seed(seed), validation.check_runs(base_runs)
+    workers = validation.check_workers(workers)
     omegas = np.array(OMEGAS)
     results_by_n, pooled_by_n = {}, {}
     report = (lambda n: (lambda done: progress(n, done))) if progress else (lambda n: None)
