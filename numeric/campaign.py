@@ -37,7 +37,7 @@ from derivations.claims.notation import Delta_rem
 from . import cluster, validation
 from .exact import exact_expression
 from .montecarlo import result_from_moments, simulate
-from .pooled import POOL_K, pooled_block_runs, simulate_pooled
+from .pooled import simulate_pooled
 from .radial import band_measurements
 
 ALPHA = 1e-6

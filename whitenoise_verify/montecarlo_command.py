@@ -82,8 +82,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     help="seed of every random stream (default 0)")
     size = mc.add_mutually_exclusive_group()
     size.add_argument("--runs", type=_typed("runs", _whole_number, "an integer", _runs_in_range),
-                      help=f"runs at N = 1024 for the pooled checks, 16x that for the point checks at N <= 64 "
-                           f"(default {DEFAULT_RUNS}; the minimum is derived so that every control is rejected)")
+                      help=f"pooled runs at N = 8, 64, 1024; the point checks get 16x that up to N = 8, 4x at "
+                           f"N = 64, 1/4 at N = 1024 (default {DEFAULT_RUNS}; 1e9 is accepted; the minimum is derived "
+                           f"so that every control is rejected with the campaign's margin)")
     size.add_argument("--budget", type=_typed("budget", float, "a number of seconds", _budget),
                       help="seconds to spend; --runs is planned from a short pilot (never below the minimum)")
     mc.add_argument("--workers", type=_typed("workers", int, "an integer", _workers), default=None,
