@@ -35,8 +35,10 @@ def test_pooled_values_are_one_value_at_every_pooled_frequency():
 def test_pooled_z_is_standard_normal_over_seeds(n_samples):
     """Batch-means SEs are honest: z = (estimate - exact) / SE has mean 0 and spread 1 over 40 seeds.
 
-    With SEs computed as if the pooled values were independent the spread would be far from 1 at
-    these sizes; 40 seeds know the mean of z to +-0.16 and its spread to about +-12 %.
+    40 seeds know the mean of z to +-0.16 and its spread to about +-12 %, so a bias of half an SE,
+    or SEs off by a third either way, fail it.  (At these N the values at different integers are
+    nearly uncorrelated, so the batch-means SE is close to the naive one; below N = 8 it is not,
+    and a run's values hinge on a few sample gaps: the campaign does not pool there.)
     """
     exact = {b: {q: float(exact_value(q, b, n_samples, 1.0)) for q, _ in QUANTITIES} for b in ("complex", "real")}
     z = {}
