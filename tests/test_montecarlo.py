@@ -96,3 +96,15 @@ def test_bad_arguments(call, message):
 def test_simulate_returns_moments_for_each_basis():
     out = simulate(("complex", "real"), 2, [0.5], 100, seed=0)
     assert set(out) == {"complex", "real"} and out["real"].count == 100
+
+
+def test_monte_carlo_at_huge_omega_is_finite_and_exact_for_float_samples():
+    """Once NaN above ~1.35e300 (the phase splitter overflowed).  At 1e23 omega x keeps ~29 fractional
+    bits, so the continuous values hold (complex, integer omega: E[P] = 1, Var P = 1 - 1/N); beyond
+    2^106 every product of omega with a float sample in [2^-53, 1] is an integer, so P = N exactly:
+    what float samples give there (the continuous expectation is out of their reach)."""
+    r = monte_carlo("complex", 4, [1e23, -1e23], 20000, seed=3)
+    assert np.all(np.abs(r.mean - 1) <= 6 * r.mean_se)
+    assert np.all(np.abs(r.variance - 0.75) <= 6 * r.variance_se)
+    huge = monte_carlo("complex", 4, [1e301, 1.7e308, -1e300], 200, seed=3)
+    assert np.all(np.isfinite(huge.mean)) and np.all(huge.mean == 4) and np.all(huge.variance == 0)
