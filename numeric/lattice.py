@@ -29,7 +29,8 @@ LATTICE_EPS = 1e-13
 """finufft's requested precision on the lattice paths (errors relative to sum |c_j| = N)."""
 TAYLOR_TAIL = 1e-17
 WINDOW_GAP = 64  # integer frequencies further apart than this start a new window
-WINDOW_SPAN = 1 << 20  # the largest transform one window may need
+WINDOW_SPAN = 1 << 15  # the largest half-width one window may need: 22 terms x 2^16 modes x 16 B = 23 MiB
+SPECTRUM_BYTES = 32 << 20  # the (runs, terms, modes) spectra held at once (and their gathered copy) stay below this
 POINTS_PER_CHUNK = 1 << 15  # samples spread at once: the (terms, points) strengths stay below ~12 MiB
 
 # Relative costs (measured on this machine, ns): direct exact sum per (sample, frequency);
@@ -133,7 +134,10 @@ def _progression(omegas: np.ndarray, n_samples: int):
     if not d_max <= 1e-6 * abs(step):
         return None
     k = np.arange(count, dtype=np.float64) - centre
-    direct, lattice = _lattice_cost(count, n_samples, taylor_terms(d_max), count - centre)
+    terms = taylor_terms(d_max)
+    if terms * (2 * (count - centre) + 1) * 16 > SPECTRUM_BYTES:  # too long for one run's spectra: windows
+        return None
+    direct, lattice = _lattice_cost(count, n_samples, terms, count - centre)
     if lattice >= direct:
         return None
     return np.arange(count), float(omegas[centre]), float(step), k, d
@@ -159,7 +163,7 @@ def lattice_sums(samples: np.ndarray, a: float, h: float, k: np.ndarray, d: np.n
     index = (k + span).astype(np.intp)
     out = np.empty((runs, k.size), dtype=np.complex128)
     points = min(n_samples, POINTS_PER_CHUNK)
-    rows = max(1, POINTS_PER_CHUNK // points)
+    rows = max(1, min(POINTS_PER_CHUNK // points, SPECTRUM_BYTES // (terms * (2 * span + 1) * 16)))
     for r0 in range(0, runs, rows):
         spectra = np.zeros((min(rows, runs - r0), terms, 2 * span + 1), dtype=np.complex128)
         for s in range(0, n_samples, points):

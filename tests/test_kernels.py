@@ -177,3 +177,17 @@ def test_direct_sum_temporaries_stay_bounded_over_samples():
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert peak < 200 * 2**20, peak  # the untiled sum needed about 2 * 30 * 2e5 * 64 B = 770 MB
+
+
+def test_lattice_path_temporaries_stay_bounded_over_runs():
+    """Many short runs through one progression: the spectra are held a bounded number of runs at a time."""
+    samples = np.random.default_rng(0).random((3000, 16))
+    omegas = 3 + 0.37 * np.arange(2000)
+    assert plan_lattices(omegas, 16)[0]  # the progression path
+    tracemalloc.start()
+    out = periodogram("real", samples, omegas)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    # the output's own arrays (complex sums, their real part, |F|^2: about 5 output sizes of P) plus
+    # 2 x 32 MiB of spectra and their gathered copy; the unbounded version held all runs' spectra at once
+    assert peak < 5 * out.nbytes + 100 * 2**20, peak
