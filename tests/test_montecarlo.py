@@ -80,6 +80,10 @@ BAD = [
     (lambda: monte_carlo("complex", 3, [1.0], 10, seed=2**64), "seed=18446744073709551616"),
     (lambda: monte_carlo("complex", 10**9, [1.0] * 50, 10), "over the 1 GiB limit"),
     (lambda: monte_carlo("imag", 3, [1.0], 10), "basis='imag'"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, workers=0), "workers=0 must be an integer >= 1"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, workers="2"), "workers='2' must be an integer"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, chunk_blocks=0), "chunk_blocks=0 must be an integer >= 1"),
+    (lambda: monte_carlo("complex", 3, [1.0], 10, scheduler="no address"), "must be a Dask scheduler address"),
 ]
 
 
@@ -92,3 +96,15 @@ def test_bad_arguments(call, message):
 def test_simulate_returns_moments_for_each_basis():
     out = simulate(("complex", "real"), 2, [0.5], 100, seed=0)
     assert set(out) == {"complex", "real"} and out["real"].count == 100
+
+
+def test_monte_carlo_at_huge_omega_is_finite_and_exact_for_float_samples():
+    """Once NaN above ~1.35e300 (the phase splitter overflowed).  At 1e23 omega x keeps ~29 fractional
+    bits, so the continuous values hold (complex, integer omega: E[P] = 1, Var P = 1 - 1/N); beyond
+    2^106 every product of omega with a float sample in [2^-53, 1] is an integer, so P = N exactly:
+    what float samples give there (the continuous expectation is out of their reach)."""
+    r = monte_carlo("complex", 4, [1e23, -1e23], 20000, seed=3)
+    assert np.all(np.abs(r.mean - 1) <= 6 * r.mean_se)
+    assert np.all(np.abs(r.variance - 0.75) <= 6 * r.variance_se)
+    huge = monte_carlo("complex", 4, [1e301, 1.7e308, -1e300], 200, seed=3)
+    assert np.all(np.isfinite(huge.mean)) and np.all(huge.mean == 4) and np.all(huge.variance == 0)
