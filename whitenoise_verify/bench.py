@@ -8,17 +8,36 @@ import time
 from functools import cache
 
 
-def symbolic_cold_run(repeat: int) -> list[float]:
-    """Wall-clock seconds of a fresh interpreter running the symbolic check, ``repeat`` times."""
+def symbolic_cold_run(repeat: int, cached: bool = True) -> list[float]:
+    """Wall-clock seconds of a fresh interpreter running the symbolic check, ``repeat`` times.
+
+    ``cached``: with the derived-forms cache of this derivation present (one untimed run
+    first makes sure it is); else with it turned off, so everything is derived again.
+    """
+    import os
+
+    env = dict(os.environ)
+    if not cached:
+        env["WHITENOISE_VERIFY_NO_CACHE"] = "1"
+    command = [sys.executable, "-m", "whitenoise_verify", "symbolic"]
+    if cached:
+        subprocess.run(command, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
-        subprocess.run(
-            [sys.executable, "-m", "whitenoise_verify", "symbolic"],
-            check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        )
+        subprocess.run(command, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
         times.append(time.perf_counter() - start)
     return times
+
+
+def symbolic_figures(repeat: int) -> list[str]:
+    lines = []
+    for cached, label in ((True, "forms cache present"), (False, "no cache: every form derived")):
+        times = symbolic_cold_run(repeat, cached)
+        best, median = min(times), sorted(times)[len(times) // 2]
+        lines.append(f"cold run of 'whitenoise-verify symbolic', {label}: best {best:.2f} s, "
+                     f"median {median:.2f} s over {repeat} runs (goal: <= 5 s with the cache)")
+    return lines
 
 
 def _rate(fn, evaluations: int, min_seconds: float = 0.5) -> float:

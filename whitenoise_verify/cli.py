@@ -170,14 +170,13 @@ def _finite(text: str) -> float:
 
 
 def run_bench(repeat: int) -> int:
-    from .bench import campaign_figures, huge_run_memory, kernel_throughput, symbolic_cold_run
+    from .bench import campaign_figures, huge_run_memory, kernel_throughput, symbolic_figures
 
     for figures in (kernel_throughput, campaign_figures, huge_run_memory):
         for line in figures():
             print(line, flush=True)
-    times = symbolic_cold_run(repeat)
-    best, median = min(times), sorted(times)[len(times) // 2]
-    print(f"cold run of 'whitenoise-verify symbolic': best {best:.2f} s, median {median:.2f} s over {repeat} runs")
+    for line in symbolic_figures(repeat):
+        print(line, flush=True)
     return EXIT_OK
 
 
