@@ -36,7 +36,8 @@ def check_frequency_vector(vector: object) -> tuple:
         raise InvalidArgument(f"frequency vector {vector!r} must have 2 components") from None
     if len(items) != 2:
         shown = "(" + ", ".join(map(str, items)) + ")"
-        raise InvalidArgument(f"frequency vector {shown} has {len(items)} components; the torus needs 2")
+        noun = "component" if len(items) == 1 else "components"
+        raise InvalidArgument(f"frequency vector {shown} has {len(items)} {noun}; the torus needs 2")
     return items
 
 

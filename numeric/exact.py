@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from functools import cache
 
 import mpmath
@@ -9,6 +10,8 @@ import sympy as sp
 
 import derivations
 from derivations import N, omega
+
+from . import validation
 
 _QUANTITIES = {
     "mean": derivations.mean_power,
@@ -30,20 +33,35 @@ def _compiled(quantity: str, basis: str):
 @cache
 def exact_expression(quantity: str, basis: str) -> sp.Expr:
     _check_quantity(quantity)
-    return _QUANTITIES[quantity](basis)
+    return _QUANTITIES[quantity](validation.check_basis(basis))
 
 
-def _check_quantity(quantity: str) -> None:
-    if quantity not in _QUANTITIES:
+def _check_quantity(quantity: object) -> str:
+    if not isinstance(quantity, str) or quantity not in _QUANTITIES:  # isinstance first: a list is unhashable
         raise derivations.InvalidArgument(
             f"quantity={quantity!r} is not known; allowed: {', '.join(map(repr, _QUANTITIES))}")
+    return quantity
+
+
+def _mp_frequency(frequency: numbers.Real) -> mpmath.mpf:
+    """omega at the working precision: a rational (Fraction, SymPy Rational) exactly, not via float."""
+    if isinstance(frequency, numbers.Rational) and not isinstance(frequency, numbers.Integral):
+        return mpmath.mpf(int(frequency.numerator)) / int(frequency.denominator)
+    return mpmath.mpf(frequency)
 
 
 def exact_value(quantity: str, basis: str, n_samples: int, frequency, digits: int = 40) -> mpmath.mpf:
     """E[P], E[P^2], Var P or the last step's residual Delta_R, Delta_S at (N, omega).
 
-    ``quantity`` is one of 'mean', 'second_moment', 'variance', 'residual_R', 'residual_S'.
+    ``quantity`` is one of 'mean', 'second_moment', 'variance', 'residual_R', 'residual_S';
+    ``basis`` 'complex' or 'real'; ``n_samples`` an integer N >= 1; ``frequency`` a finite
+    real omega (not a bool, string or complex number); ``digits`` from 15 to 1000.
+    Anything else raises InvalidArgument naming the value.
     """
-    _check_quantity(quantity)
+    quantity = _check_quantity(quantity)
+    basis = validation.check_basis(basis)
+    n_samples = validation.check_samples_count(n_samples, "N")
+    validation.check_omega(frequency)
+    digits = validation.check_digits(digits)
     with mpmath.workdps(digits):
-        return +_compiled(quantity, basis)(mpmath.mpf(n_samples), mpmath.mpf(frequency))
+        return +_compiled(quantity, basis)(mpmath.mpf(n_samples), _mp_frequency(frequency))

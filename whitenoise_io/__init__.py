@@ -4,10 +4,14 @@ Standard library only, so that every layer can import it (``numeric`` writes poi
 files, the command line writes everything else) without one importing the other.
 """
 
-from .exits import EXIT_DIFFERS, EXIT_ENVIRONMENT, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, EnvironmentFailure
+from .exits import (
+    EXIT_BROKEN_PIPE, EXIT_DIFFERS, EXIT_ENVIRONMENT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED,
+    EXIT_USAGE, EnvironmentFailure, Terminated, run_command, sigterm_raises,
+)
 from .files import OutputError, output_directory, save_figure_atomic, write_atomic
 
 __all__ = [
-    "EXIT_DIFFERS", "EXIT_ENVIRONMENT", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_USAGE", "EnvironmentFailure",
-    "OutputError", "output_directory", "save_figure_atomic", "write_atomic",
+    "EXIT_BROKEN_PIPE", "EXIT_DIFFERS", "EXIT_ENVIRONMENT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK",
+    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "output_directory",
+    "run_command", "save_figure_atomic", "sigterm_raises", "write_atomic",
 ]

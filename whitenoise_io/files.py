@@ -1,4 +1,9 @@
-"""Writing results: every file atomically (a temporary file beside it, then a rename)."""
+"""Writing results: every file atomically (a temporary file beside it, then a rename).
+
+An interrupted or failing write (Ctrl-C, SIGTERM through ``exits.sigterm_raises``,
+a full disk) removes its temporary file, and an error names the file that was
+asked for, never the hidden temporary.
+"""
 
 from __future__ import annotations
 
@@ -6,20 +11,30 @@ import os
 import tempfile
 from pathlib import Path
 
+from .exits import is_environment_error
+
 
 class OutputError(Exception):
     """An output directory or file that cannot be written; reported as one line, exit 2."""
 
 
-def output_directory(path: str) -> Path:
-    """The directory, created if needed, checked writable before any work is done."""
+def output_directory(path: str, option: str = "-o") -> Path:
+    """The directory, created if needed, checked writable before any work is done.
+
+    ``option`` is how the command line names the directory in a message (``-o``, ``--generate``).
+    A full disk is re-raised as the OSError it is (the environment's failure, exit 3), not an OutputError.
+    """
+    if not str(path):
+        raise OutputError(f"{option} '' is empty: give a directory, e.g. {option} out")
     directory = Path(path)
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        probe = tempfile.NamedTemporaryFile(dir=directory, prefix=".write-test-", delete=True)
-        probe.close()
+        with tempfile.NamedTemporaryFile(dir=directory, prefix=".write-test-", delete=True):
+            pass
     except OSError as error:
-        raise OutputError(f"-o {path!r} is not a writable directory ({error.strerror or error})") from None
+        if is_environment_error(error):
+            raise OSError(error.errno, error.strerror, str(directory)) from None
+        raise OutputError(f"{option} {str(path)!r} is not a writable directory ({error.strerror or error})") from None
     return directory
 
 
@@ -31,15 +46,25 @@ def _publish(temporary: str, path: Path) -> None:
     os.replace(temporary, path)
 
 
+def _discard(temporary: str | None) -> None:
+    if temporary is not None:
+        Path(temporary).unlink(missing_ok=True)
+
+
 def _atomic(path: Path, write, suffix: str) -> Path:
     """Let ``write`` fill a temporary file beside ``path``, then rename it in: never half a file."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
-    os.close(handle)
+    temporary = None
     try:
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        os.close(handle)
         write(temporary)
         _publish(temporary, path)
+    except OSError as error:
+        _discard(temporary)
+        # Name the file asked for: the hidden temporary is gone and means nothing to the user.
+        raise OSError(error.errno, error.strerror or str(error), str(path)) from error
     except BaseException:
-        Path(temporary).unlink(missing_ok=True)
+        _discard(temporary)
         raise
     return path
 

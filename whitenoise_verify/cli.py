@@ -1,22 +1,31 @@
 """whitenoise-verify: check the white-noise radial mean / anisotropy derivation.
 
-Exit status: 0 when every check agrees with its recorded expectation, 1 when any
-differs, 2 on a usage error (one line on stderr).
+Exit status (whitenoise_io.exits): 0 every check as recorded, 1 a verdict or a Monte
+Carlo outcome differs, 2 a usage error, 3 the environment failed (disk full, out of
+memory, a tool missing), 4 a bug, 130 interrupted, 141 broken pipe, 143 terminated.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import inspect
 import json
 import os
 import sys
-import textwrap
 
 from derivations.errors import InvalidArgument
+from whitenoise_io import exits
+from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
 from .outputs import OutputError
 
-EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
+COMMAND_MODULES: tuple[str, ...] = ()
+"""Commands that live in their own module (``whitenoise_verify.<name>``), each with
+``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
+
+SPHERE_L_MAX = 50  # kappa_lm at l = 50 takes about 2.6 s here, l = 80 about 10 s, l = 100 about 55 s
+BENCH_REPEAT_MAX = 20  # each repeat is a cold symbolic run of about 8 s
 DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
 MIN_RUNS, MAX_RUNS = 100, 10**9
 DEFAULT_WORKERS = min(2, os.cpu_count() or 1)
@@ -31,39 +40,16 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _symbolic_table(rows) -> str:
-    widths = (max(len(r.id) for r in rows), max(len(r.equation) for r in rows), 22)
-    head = f"{'id':<{widths[0]}}  {'eq.':<{widths[1]}}  {'verdict':<{widths[2]}}  expected"
-    lines = [head, "-" * len(head)]
-    for r in rows:
-        mark = "ok" if r.matches else f"DIFFERS (recorded: {r.expected_verdict}, {r.expected_condition})"
-        lines.append(f"{r.id:<{widths[0]}}  {r.equation:<{widths[1]}}  {r.verdict:<{widths[2]}}  {mark}")
-    lines.append("")
-    wrap = lambda label, text: textwrap.fill(  # noqa: E731
-        text, width=100, initial_indent=f"  {label:<11}", subsequent_indent=" " * 13, break_long_words=False)
-    for r in rows:
-        lines.append(f"{r.id}  (Eq. {r.equation}, section {r.section}): {r.verdict}")
-        lines.append(wrap("document", r.statement))
-        if r.conditions:
-            lines.append(wrap("as said", r.conditions))
-        lines.append(wrap("rebuilt", r.rebuilt))
-        if r.threshold:
-            lines.append(wrap("threshold", r.threshold))
-        lines.append(wrap("reason", r.reason))
-        lines.append("")
-    return "\n".join(lines)
-
-
-def run_symbolic(as_json: bool) -> int:
+def run_symbolic(as_json: bool, verbose: bool = False) -> int:
     from derivations.report import rows
+
+    from . import symbolic_report
 
     table = rows()
     if as_json:
         print(json.dumps([r.as_json() for r in table], indent=2))
     else:
-        print(_symbolic_table(table))
-        bad = [r.id for r in table if not r.matches]
-        print(f"{len(table) - len(bad)} of {len(table)} verdicts as recorded" + (f"; differ: {', '.join(bad)}" if bad else ""))
+        print(symbolic_report.text(table, verbose=verbose))
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
 
 
@@ -103,11 +89,8 @@ def run_latex(directory: str, pdf: bool) -> int:
     print(f"wrote {tex} and {len(snippets)} snippets ({', '.join(list(snippets)[:3])}, ...) in {out}")
     if not pdf:
         return EXIT_OK
-    built, message = build_pdf(tex)
-    if built is None:
-        print(f"whitenoise-verify: {message}", file=sys.stderr)
-        return EXIT_MISMATCH
-    print(f"wrote {built}: {message}")
+    built, pages = build_pdf(tex)  # no TeX, or TeX failing: EnvironmentFailure, exit 3
+    print(f"wrote {built}: {pages}")
     return EXIT_OK
 
 
@@ -161,6 +144,7 @@ def run_sphere(l: int, m: int, n_samples: int) -> int:
     from derivations.sphere import check_degree_order, kappa_lm
 
     check_degree_order(l, m)
+    _check_degree_bound(l)
     k = kappa_lm(l, m)
     var = general_variance("real").subs(kappa, k)
     print(f"Y_{l},{m} on the sphere (uniform sampling): kappa = E Y^4 = {k} = {float(k):.12g}")
@@ -183,6 +167,13 @@ def run_torus(vector: list[str], basis: str, n_samples: int) -> int:
           f"E[P] = {mpmath.nstr(values[0], 12)}, E[P^2] = {mpmath.nstr(values[1], 12)}, "
           f"Var P = {mpmath.nstr(values[2], 12)}")
     return EXIT_OK
+
+
+def _check_degree_bound(l: int) -> int:
+    if l > SPHERE_L_MAX:
+        raise InvalidArgument(f"l={l} is above the bound l <= {SPHERE_L_MAX} of this command "
+                              f"(its exact kappa_lm takes about 3 s at l = {SPHERE_L_MAX}, a minute at l = 100)")
+    return l
 
 
 def _finite(text: str) -> float:
@@ -231,6 +222,12 @@ def _at_least_one(name: str):
     return check
 
 
+def _repeat_in_range(value: int) -> int:
+    if not 1 <= value <= BENCH_REPEAT_MAX:
+        raise InvalidArgument(f"repeat={value} must be from 1 to {BENCH_REPEAT_MAX} (each is a cold run of about 8 s)")
+    return value
+
+
 def _runs_in_range(value: int) -> int:
     if not MIN_RUNS <= value <= MAX_RUNS:
         raise InvalidArgument(f"runs={value} must be from {MIN_RUNS} to {MAX_RUNS}")
@@ -248,10 +245,18 @@ def _check_budget(value: float) -> float:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="whitenoise-verify", description=__doc__.splitlines()[0])
+    p = _Parser(prog="whitenoise-verify", description=__doc__.splitlines()[0],
+                epilog="Without a command: the symbolic check and the Monte Carlo campaign, as a short report. "
+                       "Exit status: 0 all as recorded, 1 a verdict or check differs, 2 usage error, "
+                       "3 environment failed (disk full, out of memory, tool missing), 4 bug, "
+                       "130 interrupted, 141 broken pipe, 143 terminated.")
+    p.add_argument("--verbose", action="store_true",
+                   help="without a command: every claim's details and the full Monte Carlo tables")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
+    sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
+                     help="after the summary table, each claim's statement, rebuilt form and reason")
     mc = sub.add_parser("montecarlo", help="check the closed forms and the document by Monte Carlo")
     mc.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                     help="seed of every random stream (default 0)")
@@ -264,14 +269,16 @@ def parser() -> argparse.ArgumentParser:
     mc.add_argument("--json", action="store_true", help="print every check as JSON")
     tex = sub.add_parser("latex", help="write derivation.tex, one snippet per equation and the verdict table")
     tex.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
-    tex.add_argument("--pdf", action="store_true", help="also compile derivation.pdf with pdflatex or latexmk")
+    tex.add_argument("--pdf", action="store_true",
+                     help="also compile derivation.pdf with pdflatex or latexmk (exit 3 if neither works)")
     plot = sub.add_parser("plot", help="draw the radial mean, anisotropy and threshold figures (PNG and PDF)")
     plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
     sphere = sub.add_parser("sphere", help="kappa_lm and Var P of a real spherical harmonic, exactly")
-    sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v))
-    sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v))
+    sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v),
+                        help=f"degree, 1 <= l <= {SPHERE_L_MAX}")
+    sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v), help="order, |m| <= l")
     sphere.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
                         default=16, help="samples (default 16)")
     torus = sub.add_parser("torus", help="E[P], E[P^2] and Var P on the torus at a real frequency vector")
@@ -291,9 +298,22 @@ def parser() -> argparse.ArgumentParser:
                        help="generated sets (default 10)")
     rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
     bench = sub.add_parser("bench", help="measure the speed goals")
-    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3,
-                       help="runs to time (default 3)")
+    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _repeat_in_range), default=3,
+                       help=f"runs to time, 1 to {BENCH_REPEAT_MAX} (default 3)")
+    for name in COMMAND_MODULES:
+        _register(sub, importlib.import_module(f"{__package__}.{name}"))
     return p
+
+
+_MODULE_RUNNERS: dict[str, object] = {}
+
+
+def _register(sub, module) -> None:
+    """Let ``module`` add its subcommand(s), and remember its ``run`` for each name it added."""
+    before = set(sub.choices)
+    module.add_parser(sub)
+    for name in set(sub.choices) - before:
+        _MODULE_RUNNERS[name] = module.run
 
 
 def _run_torus_rings(args) -> int:
@@ -302,15 +322,57 @@ def _run_torus_rings(args) -> int:
     return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets, args.seed)
 
 
-def run_everything() -> int:
-    symbolic = run_symbolic(as_json=False)
+def _campaign(seed: int, runs: int, workers: int):
+    from tqdm import tqdm
+
+    from numeric.campaign import run_campaign, work_units
+
+    with tqdm(total=work_units(runs), unit="draw", unit_scale=True, file=sys.stderr, desc="montecarlo",
+              disable=None) as bar:
+        return run_campaign(seed=seed, base_runs=runs, workers=workers,
+                            progress=lambda n_samples, done: bar.update(done * n_samples))
+
+
+def _montecarlo_text(result, verbose: bool) -> str:
+    """The Monte Carlo report: a summary by group by default, every check with ``verbose``."""
+    from . import montecarlo_report
+
+    if "verbose" in inspect.signature(montecarlo_report.text).parameters:
+        return montecarlo_report.text(result, verbose=verbose)
+    return montecarlo_report.text(result)  # a report without a short form: the full tables
+
+
+def _montecarlo_verdict(result) -> str:
+    bad = [c for c in result.checks if not c.ok]
+    line = (f"{len(result.checks) - len(bad)} of {len(result.checks)} checks as expected "
+            f"(seed {result.seed}, --runs {result.base_runs})")
+    if bad:
+        shown = ", ".join(f"{c.label} ({c.basis}, N = {c.N})" for c in bad[:3])
+        line += f"; NOT as expected: {shown}" + (f" and {len(bad) - 3} more" if len(bad) > 3 else "")
+    return line
+
+
+def run_everything(verbose: bool = False) -> int:
+    """The main command: the verdicts' summary table, the Monte Carlo summary, a two-line verdict."""
+    from derivations.report import rows
+
+    from . import symbolic_report
+
+    table = rows()
+    print(symbolic_report.summary_table(table))
+    if verbose:
+        print("\n" + symbolic_report.details(table))
     print()
-    montecarlo = run_montecarlo(0, None, None, DEFAULT_WORKERS, as_json=False)
-    return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
+    result = _campaign(seed=0, runs=DEFAULT_RUNS, workers=DEFAULT_WORKERS)
+    print(_montecarlo_text(result, verbose))
+    print()
+    print(f"symbolic:    {symbolic_report.verdict_line(table)}")
+    print(f"Monte Carlo: {_montecarlo_verdict(result)}")
+    return EXIT_OK if all(r.matches for r in table) and result.ok else EXIT_MISMATCH
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False)),
     "montecarlo": lambda a: run_montecarlo(a.seed, a.runs, a.budget, a.workers, a.json),
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),
@@ -318,19 +380,19 @@ _COMMANDS = {
     "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
     "torus-rings": _run_torus_rings,
     "bench": lambda a: run_bench(a.repeat),
-    None: lambda a: run_everything(),
+    None: lambda a: run_everything(a.verbose),
 }
+
+OWN_PACKAGES = ("derivations", "numeric", "whitenoise_io", "whitenoise_verify")
+
+
+def _dispatch(argv: list[str] | None) -> int:
+    args = parser().parse_args(argv)
+    run = _MODULE_RUNNERS.get(args.command) or _COMMANDS[args.command]
+    return run(args)
 
 
 def main(argv: list[str] | None = None) -> int:
-    try:
-        args = parser().parse_args(argv)
-        return _COMMANDS[args.command](args)
-    except (UsageError, OutputError, InvalidArgument) as error:
-        print(f"whitenoise-verify: error: {error}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as error:  # a point file named on the command line that cannot be read
-        if error.filename is None:
-            raise
-        print(f"whitenoise-verify: error: {error.filename}: {error.strerror}", file=sys.stderr)
-        return EXIT_USAGE
+    """The command line; every ending becomes one of the exit codes of ``whitenoise_io.exits``."""
+    return exits.run_command(lambda: _dispatch(argv), prog="whitenoise-verify",
+                             usage_errors=(UsageError, OutputError, InvalidArgument), own_packages=OWN_PACKAGES)
