@@ -20,11 +20,30 @@ def test_symbolic_json_lists_every_claim_with_matching_verdicts(capsys):
     assert "\\operatorname{sinc}" in eq6["rebuilt_latex"] and "\\sin" in eq6["statement_latex"]
 
 
-def test_symbolic_table_prints_statement_rebuilt_verdict_reason(capsys):
+def test_symbolic_prints_the_summary_table_and_the_verdict_line(capsys):
     assert main(["symbolic"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].split() == ["id", "eq.", "verdict", "holds", "for", "as", "recorded"]
+    eq5 = next(line for line in lines if line.startswith("eq5 "))
+    assert eq5.split()[1:] == ["5", "exact", "under", "condition", "omega", "!=", "0", "ok"]
+    assert lines[-1] == f"{len(derivations.claims())} of {len(derivations.claims())} verdicts as recorded"
+    assert len(lines) == len(derivations.claims()) + 4  # header, rule, one line per claim, blank, verdict
+    assert not any(line.strip().startswith("rebuilt") for line in lines)
+
+
+def test_symbolic_verbose_adds_statement_rebuilt_and_reason(capsys):
+    assert main(["symbolic", "--verbose"]) == 0
     out = capsys.readouterr().out
-    for needle in ("eq17", "document", "rebuilt", "reason", "false as written", "verdicts as recorded"):
+    for needle in ("eq17", "  document", "  rebuilt", "  reason", "false as written", "verdicts as recorded"):
         assert needle in out
+
+
+def test_holds_for_column_comes_from_one_place(monkeypatch, capsys):
+    from whitenoise_verify import symbolic_report
+
+    monkeypatch.setattr(symbolic_report, "holds_for", lambda row: f"<{row.id}>")
+    assert main(["symbolic"]) == 0
+    assert "<eq12>" in capsys.readouterr().out
 
 
 def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys):
@@ -33,18 +52,40 @@ def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys):
     monkeypatch.setattr(derivations.report, "expected_verdicts", lambda: tampered)
     assert main(["symbolic"]) == 1
     out = capsys.readouterr().out
-    assert "DIFFERS" in out and "differ: eq12" in out
+    assert "DIFFERS (recorded: exact, every real omega)" in out and "differ: eq12" in out
 
 
-def test_no_subcommand_runs_every_check(capsys):
+def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys):
     assert main([]) == 0
-    assert "verdicts as recorded" in capsys.readouterr().out
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].split()[:3] == ["id", "eq.", "verdict"]
+    n = len(derivations.claims())
+    assert lines[-2] == f"symbolic:    {n} of {n} verdicts as recorded"
+    assert lines[-1].startswith("Monte Carlo: ") and "checks as expected (seed 0, --runs 20000)" in lines[-1]
+    assert "NOT as expected" not in lines[-1]
+    assert not any(line.strip().startswith("rebuilt") for line in lines)  # details only with --verbose
+
+
+def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeypatch, capsys):
+    from types import SimpleNamespace
+
+    from whitenoise_verify import cli
+
+    checks = [SimpleNamespace(ok=True, label="E[P]", basis="real", N=4)] * 9
+    checks.append(SimpleNamespace(ok=False, label="Var P = 1 (control)", basis="complex", N=4))
+    result = SimpleNamespace(checks=checks, ok=False, seed=0, base_runs=20000)
+    monkeypatch.setattr(cli, "_campaign", lambda seed, runs, workers: result)
+    monkeypatch.setattr(cli, "_montecarlo_text", lambda result, verbose: "(report)")
+    assert main([]) == 1
+    assert capsys.readouterr().out.strip().splitlines()[-1] == (
+        "Monte Carlo: 9 of 10 checks as expected (seed 0, --runs 20000); "
+        "NOT as expected: Var P = 1 (control) (complex, N = 4)")
 
 
 @pytest.mark.parametrize("argv,needle", [
     (["bogus"], "invalid choice: 'bogus'"),
     (["symbolic", "--jsn"], "unrecognized arguments: --jsn"),
-    (["bench", "--repeat", "0"], "0 must be an integer >= 1"),
+    (["bench", "--repeat", "0"], "repeat=0 must be from 1 to 20"),
     (["bench", "--repeat", "two"], "'two' is not an integer"),
 ])
 def test_usage_errors_are_one_line_exit_2(argv, needle):

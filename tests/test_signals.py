@@ -1,0 +1,137 @@
+"""Ctrl-C, SIGTERM and a closed pipe, in a real subprocess: one line, the documented code, nothing left behind.
+
+The subprocess runs the real command line with the slow parts replaced (the
+document by a short one, pdflatex by a script that waits), so each test takes
+about a second and the signal lands at a known point: inside the PDF build, or
+between writing a hidden temporary file and renaming it.
+"""
+
+import os
+import signal
+import stat
+import subprocess
+import sys
+import time
+
+import pytest
+
+PRELUDE = """
+import os, sys, time
+import derivations.latex
+derivations.latex.document = lambda: ("\\\\documentclass{article}\\\\begin{document}x\\\\end{document}\\n",
+                                      {"eq01.tex": "y\\n"})
+"""
+SLOW_RENAME = """
+import whitenoise_io.files as files
+publish = files._publish
+def slow_publish(temporary, path):
+    open(os.environ["MARKER"], "w").write(temporary)
+    time.sleep(30)
+    publish(temporary, path)
+files._publish = slow_publish
+"""
+RUN = """
+from whitenoise_verify.cli import main
+raise SystemExit(main(sys.argv[1:]))
+"""
+FAKE_PDFLATEX = """#!/bin/sh
+echo $$ > "$MARKER"
+exec sleep 30
+"""
+
+
+@pytest.fixture
+def sandbox(tmp_path):
+    """A private TMPDIR, a fake pdflatex that waits on PATH, and where the subprocess says it has got to."""
+    (tmp_path / "tmp").mkdir()
+    (tmp_path / "bin").mkdir()
+    engine = tmp_path / "bin" / "pdflatex"
+    engine.write_text(FAKE_PDFLATEX)
+    engine.chmod(engine.stat().st_mode | stat.S_IEXEC)
+    marker = tmp_path / "marker"
+    env = {**os.environ, "TMPDIR": str(tmp_path / "tmp"), "MARKER": str(marker),
+           "PATH": f"{tmp_path / 'bin'}{os.pathsep}{os.environ['PATH']}"}
+    return tmp_path, env, marker
+
+
+def _start(script: str, argv: list[str], env: dict, marker) -> subprocess.Popen:
+    process = subprocess.Popen([sys.executable, "-c", script, *argv], env=env, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while not (marker.exists() and marker.read_text().strip()):
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < deadline, "the subprocess never reached the point to interrupt"
+        time.sleep(0.05)
+    return process
+
+
+SIGNALS = [(signal.SIGINT, 130, "interrupted (SIGINT)"), (signal.SIGTERM, 143, "terminated (SIGTERM)")]
+
+
+@pytest.mark.parametrize("signum,code,message", SIGNALS, ids=["SIGINT", "SIGTERM"])
+def test_signal_during_the_pdf_build_removes_the_scratch_directory_and_stops_pdflatex(sandbox, signum, code, message):
+    tmp_path, env, marker = sandbox
+    out = tmp_path / "out"
+    process = _start(PRELUDE + RUN, ["latex", "-o", str(out), "--pdf"], env, marker)
+    assert [p.name[:17] for p in (tmp_path / "tmp").iterdir()] == ["whitenoise-latex-"]  # the build is under way
+    engine_pid = int(marker.read_text())
+    assert _running(engine_pid)
+    process.send_signal(signum)
+    stdout, stderr = process.communicate(timeout=20)
+    assert process.returncode == code
+    assert stderr.strip().splitlines() == [f"whitenoise-verify: {message}; temporary files removed"]
+    assert list((tmp_path / "tmp").iterdir()) == []
+    assert sorted(p.name for p in out.iterdir()) == ["derivation.tex", "eq01.tex"]  # no PDF, no hidden file
+    assert not _running(engine_pid)  # the engine was killed, not left running
+
+
+def _running(pid: int) -> bool:
+    """Alive and not a zombie (after Ctrl-C subprocess kills its child but leaves the reaping to init)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat_file:
+            return stat_file.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.parametrize("signum,code,message", SIGNALS, ids=["SIGINT", "SIGTERM"])
+def test_signal_between_temporary_and_rename_leaves_no_hidden_file(sandbox, signum, code, message):
+    tmp_path, env, marker = sandbox
+    out = tmp_path / "out"
+    process = _start(PRELUDE + SLOW_RENAME + RUN, ["latex", "-o", str(out)], env, marker)
+    temporary = marker.read_text()
+    assert os.path.basename(temporary).startswith(".derivation.tex.") and os.path.exists(temporary)
+    process.send_signal(signum)
+    process.communicate(timeout=20)
+    assert process.returncode == code
+    assert list(out.iterdir()) == []
+
+
+BIG_TABLE = """
+import sys
+import derivations.report as report
+row = report.Row(id="eq1", equation="1", section="1", statement="F = " + "x" * 200, rebuilt="F = y",
+                 conditions="", verdict="exact", reason="holds", holds_under=("every real omega",),
+                 expected_verdict="exact", expected_condition="every real omega", statement_latex="F",
+                 rebuilt_latex="F", threshold=None)
+report.rows = lambda: [row] * 3000   # far more than a pipe holds
+"""
+
+
+@pytest.mark.parametrize("argv", [["symbolic", "--json"], ["symbolic", "--verbose"]])
+def test_closed_pipe_ends_quietly_with_141(argv, tmp_path):
+    process = subprocess.Popen([sys.executable, "-c", BIG_TABLE + RUN, *argv], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE)
+    process.stdout.read(10)
+    process.stdout.close()  # the reader goes away, as `| head -c 10` does
+    stderr = process.stderr.read()
+    assert process.wait(timeout=60) == 141
+    assert stderr == b""
+
+
+def test_head_reads_its_bytes_and_nothing_is_said(tmp_path):
+    script = tmp_path / "big.py"
+    script.write_text(BIG_TABLE + RUN)
+    done = subprocess.run(f'"{sys.executable}" "{script}" symbolic --json | head -c 10', shell=True,
+                          capture_output=True)
+    assert done.stdout == b'[\n  {\n    '[:10] and done.stderr == b""
