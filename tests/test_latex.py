@@ -79,12 +79,39 @@ def test_latex_command_compiles_a_pdf_with_every_equation(tmp_path, capsys):
     assert done.returncode == 0, done.stdout[-2000:]
 
 
-def test_pdf_request_without_tex_says_so(tmp_path, monkeypatch, capsys):
+@pytest.fixture
+def short_document(monkeypatch):
+    """The latex command's output without the 10 s of building the real document."""
+    import derivations.latex
+
+    monkeypatch.setattr(derivations.latex, "document", lambda: ("\\documentclass{article}", {"eq01.tex": "x"}))
+
+
+def test_pdf_request_without_tex_is_exit_3_and_removes_an_older_pdf(tmp_path, monkeypatch, capsys, short_document):
+    (tmp_path / "derivation.pdf").write_bytes(b"%PDF of an older derivation.tex")
     monkeypatch.setattr(shutil, "which", lambda name: None)
-    assert main(["latex", "-o", str(tmp_path), "--pdf"]) == 1
+    assert main(["latex", "-o", str(tmp_path), "--pdf"]) == 3
     err = capsys.readouterr().err
-    assert "neither pdflatex nor latexmk is installed" in err and len(err.strip().splitlines()) == 1
-    assert (tmp_path / "derivation.tex").exists() and not (tmp_path / "derivation.pdf").exists()
+    assert len(err.strip().splitlines()) == 1
+    assert "neither pdflatex nor latexmk is installed" in err
+    assert "the older derivation.pdf there was removed, as it no longer matches derivation.tex" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["derivation.tex", "eq01.tex"]
+
+
+def test_failing_pdflatex_is_exit_3_with_its_error_line(tmp_path, monkeypatch, capsys, short_document):
+    engine = tmp_path / "bin" / "pdflatex"
+    engine.parent.mkdir()
+    engine.write_text("#!/bin/sh\necho '! Undefined control sequence.'\nexit 1\n")
+    engine.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{engine.parent}{os.pathsep}{os.environ['PATH']}")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "derivation.pdf").write_bytes(b"%PDF older")
+    assert main(["latex", "-o", str(out), "--pdf"]) == 3
+    line, = capsys.readouterr().err.strip().splitlines()
+    assert "pdflatex failed on derivation.tex: ! Undefined control sequence.;" in line
+    assert "the older derivation.pdf there was removed" in line
+    assert sorted(p.name for p in out.iterdir()) == ["derivation.tex", "eq01.tex"]
 
 
 def test_interrupted_write_leaves_nothing_half_written(tmp_path, monkeypatch):
