@@ -24,7 +24,7 @@ COMMAND_MODULES: tuple[str, ...] = ()
 """Commands that live in their own module (``whitenoise_verify.<name>``), each with
 ``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
 
-SPHERE_L_MAX = 50  # kappa_lm at l = 50 takes about 2.6 s here, l = 80 about 10 s, l = 100 about 55 s
+SPHERE_L_MAX = 50  # `sphere l 0` takes about 2.6 s here at l = 50, 10.5 s at l = 80 (measured, /usr/bin/time)
 BENCH_REPEAT_MAX = 20  # each repeat is a cold symbolic run of about 8 s
 DEFAULT_RUNS = 20000  # about 20 s on 2 cores, and enough to reject every control
 MIN_RUNS, MAX_RUNS = 100, 10**9
@@ -172,7 +172,7 @@ def run_torus(vector: list[str], basis: str, n_samples: int) -> int:
 def _check_degree_bound(l: int) -> int:
     if l > SPHERE_L_MAX:
         raise InvalidArgument(f"l={l} is above the bound l <= {SPHERE_L_MAX} of this command "
-                              f"(its exact kappa_lm takes about 3 s at l = {SPHERE_L_MAX}, a minute at l = 100)")
+                              f"(the exact kappa_lm takes about 3 s at l = {SPHERE_L_MAX} and grows fast: 10 s at l = 80)")
     return l
 
 
