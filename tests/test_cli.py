@@ -10,6 +10,18 @@ import derivations.report
 from whitenoise_verify.cli import main
 
 
+@pytest.fixture(scope="module")
+def computed_rows():
+    return derivations.report.rows()
+
+
+@pytest.fixture
+def rows_once(computed_rows, monkeypatch):
+    """The checked rows computed once for the module (each computation takes seconds)."""
+    monkeypatch.setattr(derivations.report, "rows", lambda: list(computed_rows))
+    return computed_rows
+
+
 def test_symbolic_json_lists_every_claim_with_matching_verdicts(capsys):
     assert main(["symbolic", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
@@ -20,7 +32,7 @@ def test_symbolic_json_lists_every_claim_with_matching_verdicts(capsys):
     assert "\\operatorname{sinc}" in eq6["rebuilt_latex"] and "\\sin" in eq6["statement_latex"]
 
 
-def test_symbolic_prints_the_summary_table_and_the_verdict_line(capsys):
+def test_symbolic_prints_the_summary_table_and_the_verdict_line(capsys, rows_once):
     assert main(["symbolic"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[0].split() == ["id", "eq.", "verdict", "holds", "for", "as", "recorded"]
@@ -31,14 +43,14 @@ def test_symbolic_prints_the_summary_table_and_the_verdict_line(capsys):
     assert not any(line.strip().startswith("rebuilt") for line in lines)
 
 
-def test_symbolic_verbose_adds_statement_rebuilt_and_reason(capsys):
+def test_symbolic_verbose_adds_statement_rebuilt_and_reason(capsys, rows_once):
     assert main(["symbolic", "--verbose"]) == 0
     out = capsys.readouterr().out
     for needle in ("eq17", "  document", "  rebuilt", "  reason", "false as written", "verdicts as recorded"):
         assert needle in out
 
 
-def test_holds_for_column_comes_from_one_place(monkeypatch, capsys):
+def test_holds_for_column_comes_from_one_place(monkeypatch, capsys, rows_once):
     from whitenoise_verify import symbolic_report
 
     monkeypatch.setattr(symbolic_report, "holds_for", lambda row: f"<{row.id}>")
@@ -46,16 +58,27 @@ def test_holds_for_column_comes_from_one_place(monkeypatch, capsys):
     assert "<eq12>" in capsys.readouterr().out
 
 
-def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys):
-    recorded = derivations.report.expected_verdicts()
-    tampered = {**recorded, "eq12": {"verdict": "exact", "condition": "every real omega"}}
-    monkeypatch.setattr(derivations.report, "expected_verdicts", lambda: tampered)
+def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys, computed_rows):
+    import dataclasses
+
+    tampered = [dataclasses.replace(r, expected_verdict="exact", expected_condition="every real omega")
+                if r.id == "eq12" else r for r in computed_rows]
+    monkeypatch.setattr(derivations.report, "rows", lambda: tampered)
     assert main(["symbolic"]) == 1
     out = capsys.readouterr().out
     assert "DIFFERS (recorded: exact, every real omega)" in out and "differ: eq12" in out
 
 
-def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys):
+def test_the_record_is_what_a_row_is_compared_with(monkeypatch):
+    recorded = derivations.report.expected_verdicts()
+    tampered = {**recorded, "eq12": {"verdict": "exact", "condition": "every real omega"}}
+    monkeypatch.setattr(derivations.report, "expected_verdicts", lambda: tampered)
+    eq12 = next(c for c in derivations.claims() if c.id == "eq12")
+    assert not derivations.report.row(eq12, tampered).matches
+    assert derivations.report.row(eq12, recorded).matches
+
+
+def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, rows_once):
     assert main([]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[0].split()[:3] == ["id", "eq.", "verdict"]
@@ -66,7 +89,7 @@ def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys):
     assert not any(line.strip().startswith("rebuilt") for line in lines)  # details only with --verbose
 
 
-def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeypatch, capsys):
+def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeypatch, capsys, rows_once):
     from types import SimpleNamespace
 
     from whitenoise_verify import cli
