@@ -159,10 +159,11 @@ def check_grid_memory(k_max: int, n_samples: int) -> None:
                               f"use fewer or narrower rings")
 
 
-def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int) -> np.ndarray:
+def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int, eps: float = 1e-12) -> np.ndarray:
     """The K-averaged periodogram at every integer vector with |kx|, |ky| <= k_max: grid[kx + k_max, ky + k_max].
 
-    One finufft type-1 transform per set, accumulated, so memory does not grow with K.
+    One finufft type-1 transform per set, accumulated, so memory does not grow with K;
+    ``eps`` is finufft's requested relative precision (the tests hold it against a direct sum).
     cos-cos: 2 cos(u) cos(v) = Re e^{-i(u+v)} + Re e^{-i(u-v)}, a cos factor at 0 is 1, not sqrt 2.
     """
     import finufft
@@ -173,7 +174,7 @@ def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int) -> np.n
     sets, n_samples, _ = point_sets.shape
     check_grid_memory(k_max, n_samples)
     modes = 2 * k_max + 1
-    plan = finufft.Plan(1, (modes, modes), n_trans=1, eps=1e-12, isign=-1, nthreads=1, modeord=0)
+    plan = finufft.Plan(1, (modes, modes), n_trans=1, eps=eps, isign=-1, nthreads=1, modeord=0)
     strengths = np.ones(n_samples, dtype=np.complex128)
     total = np.zeros((modes, modes))
     k = np.arange(-k_max, k_max + 1)
@@ -285,14 +286,9 @@ def white_ring(basis: str, vectors: np.ndarray, n_samples: int, runs_k: int) -> 
     return float(means.mean()), float(np.sqrt(max(total, 0.0)) / n), variance
 
 
-def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tuple[list[RingRow], np.ndarray]:
-    """Each ring's radial mean and unbiased variance of the K-averaged periodogram, with exact white noise beside.
-
-    Returns the rows and the averaged periodogram grid (for the picture).
-    """
-    runs_k, n_samples, _ = point_sets.shape
-    k_max = grid_radius(layout)
-    grid = averaged_periodogram(basis, point_sets, k_max)
+def ring_moments(grid: np.ndarray, layout: RingLayout) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(ring of each grid vector, ring sizes, ring means, unbiased ring variances) of a periodogram grid."""
+    k_max = (grid.shape[0] - 1) // 2
     kx, ky = wavevectors(k_max)
     ring = layout.ring_index(kx**2 + ky**2).ravel()
     values = grid.ravel()
@@ -302,6 +298,20 @@ def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tu
     means = np.divide(sums, sizes, out=np.full(layout.count, np.nan), where=sizes > 0)
     deviations = (values[inside] - means[ring[inside]]) ** 2  # two passes: no cancellation next to P(0) = N
     squares = np.bincount(ring[inside], weights=deviations, minlength=layout.count)
+    variances = np.divide(squares, sizes - 1, out=np.full(layout.count, np.nan), where=sizes > 1)
+    return ring, sizes, means, variances
+
+
+def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tuple[list[RingRow], np.ndarray]:
+    """Each ring's radial mean and unbiased variance of the K-averaged periodogram, with exact white noise beside.
+
+    Returns the rows and the averaged periodogram grid (for the picture).
+    """
+    runs_k, n_samples, _ = point_sets.shape
+    k_max = grid_radius(layout)
+    grid = averaged_periodogram(basis, point_sets, k_max)
+    ring, sizes, means, variances = ring_moments(grid, layout)
+    kx, ky = wavevectors(k_max)
     order = np.argsort(ring, kind="stable")
     starts = np.searchsorted(ring[order], np.arange(layout.count))
     flat_vectors = np.stack([kx.ravel(), ky.ravel()], axis=1)[order]
@@ -311,5 +321,5 @@ def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tu
         members = flat_vectors[starts[i]:starts[i] + n]
         white_mean, white_sd, white_var = white_ring(basis, members, n_samples, runs_k) if n else (None, None, None)
         rows.append(RingRow(float(low), float(high), n, float(means[i]) if n else None,
-                            float(squares[i] / (n - 1)) if n >= 2 else None, white_mean, white_sd, white_var))
+                            float(variances[i]) if n >= 2 else None, white_mean, white_sd, white_var))
     return rows, grid

@@ -14,6 +14,7 @@ import textwrap
 
 from derivations.errors import InvalidArgument
 
+from . import rings_command
 from .outputs import OutputError
 
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
@@ -120,36 +121,6 @@ def run_plot(directory: str, seed: int) -> int:
     for name, figure in figures(seed=seed):
         for suffix in (".png", ".pdf"):
             print(f"wrote {save_figure_atomic(figure, out / (name + suffix))}")
-    return EXIT_OK
-
-
-def run_torus_rings(files: list[str], basis: str, rings: int, generate: str | None, n_samples: int,
-                    sets: int, seed: int) -> int:
-    import numpy as np
-
-    from numeric.torus import measure_rings, read_points, white_noise_points, write_points
-
-    from .outputs import output_directory
-
-    if generate is not None:
-        out = output_directory(generate)
-        for i, points in enumerate(white_noise_points(seed, n_samples, sets, tag=1)):
-            write_points(out / f"points-{i:03d}.txt", points)
-        print(f"wrote {sets} white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
-        return EXIT_OK
-    point_sets = [read_points(path) for path in files]
-    sizes = {len(p) for p in point_sets}
-    if len(sizes) != 1:
-        raise InvalidArgument(f"point sets of different sizes {sorted(sizes)}: the K averaged sets must have one N")
-    n = sizes.pop()
-    stacked = np.stack(point_sets)
-    ring_list = tuple((float(r), 1.0) for r in range(1, rings + 1))
-    print(f"{len(files)} point sets of N = {n} on the torus, {basis} basis: radial mean and anisotropy per ring "
-          f"(white noise of the same N and K would give the 'white' column)")
-    for m in measure_rings(basis, n, len(files), 1, ring_list, points=stacked):
-        white = 10 * np.log10(m.expected_variance)
-        print(f"  {m.label}  ({m.size:3d} vectors)  radial mean {m.mean:8.4f}"
-              f"  anisotropy {m.anisotropy_db:8.3f} dB  white {white:8.3f} dB")
     return EXIT_OK
 
 
@@ -279,27 +250,11 @@ def parser() -> argparse.ArgumentParser:
     torus.add_argument("--basis", choices=("complex", "cos-cos", "cos-sin", "sin-cos", "sin-sin"), default="complex")
     torus.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
                        default=16, help="samples (default 16)")
-    rings = sub.add_parser("torus-rings", help="radial mean and anisotropy per ring of 2D point sets read from files")
-    rings.add_argument("files", nargs="*", help="point files, one 'x y' point per line; the sets are averaged (K)")
-    rings.add_argument("--basis", choices=("complex", "cos-cos"), default="complex", help="default complex")
-    rings.add_argument("--rings", type=_argument("rings", int, "an integer", _at_least_one("rings")), default=8,
-                       help="rings 1 <= |k| < 2, ..., up to this radius (default 8)")
-    rings.add_argument("--generate", metavar="DIR", help="instead, write white-noise point sets to DIR")
-    rings.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
-                       default=256, help="points per generated set (default 256)")
-    rings.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
-                       help="generated sets (default 10)")
-    rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+    rings_command.add_parser(sub)
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3,
                        help="runs to time (default 3)")
     return p
-
-
-def _run_torus_rings(args) -> int:
-    if not args.files and args.generate is None:
-        raise InvalidArgument("torus-rings needs point files, or --generate DIR")
-    return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets, args.seed)
 
 
 def run_everything() -> int:
@@ -316,7 +271,7 @@ _COMMANDS = {
     "plot": lambda a: run_plot(a.directory, a.seed),
     "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),
     "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
-    "torus-rings": _run_torus_rings,
+    **dict.fromkeys(("torus-rings", "rings", "sphere-rings"), rings_command.run),
     "bench": lambda a: run_bench(a.repeat),
     None: lambda a: run_everything(),
 }
