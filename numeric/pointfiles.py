@@ -156,7 +156,7 @@ def read_plane_points(path: str | Path, wrap: bool = False) -> PointFile:
     if outside.any():
         row = int(np.argmax(outside))
         x, y = points[row]
-        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({x:.17g}, {y:.17g}) is outside "
+        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({float(x)!r}, {float(y)!r}) is outside "
                               f"[0, 1)^2; --wrap takes the coordinates modulo 1")
     return PointFile(str(path), kind, points)
 
@@ -169,8 +169,8 @@ def read_sphere_points(path: str | Path, normalize: bool = False) -> PointFile:
     if off.any():
         row = int(np.argmax(off))
         hint = "the zero vector has no direction" if normalize else "--normalize scales the vectors onto it"
-        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({', '.join(f'{v:.17g}' for v in points[row])})"
-                              f" has |x| = {norms[row]:.17g}, off the unit sphere by more than "
+        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({', '.join(repr(float(v)) for v in points[row])})"
+                              f" has |x| = {float(norms[row])!r}, off the unit sphere by more than "
                               f"{SPHERE_TOLERANCE:g}; {hint}")
     return PointFile(str(path), kind, points / norms[:, None] if normalize else points)
 

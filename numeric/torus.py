@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -19,9 +20,7 @@ import sympy as sp
 from derivations import N as N_symbol
 from derivations.errors import InvalidArgument
 from derivations.general import cross, general_covariance, general_mean_power, rho
-from derivations.torus import (
-    check_torus_basis, complex_pair_covariance, omega1, omega2, pair_moments, torus_mean_power,
-)
+from derivations.torus import check_torus_basis, complex_pair_covariance, pair_moments
 
 from . import validation
 from .streams import stream
@@ -224,6 +223,7 @@ class RingRow:
         return self._db(self.white_ring_variance, self.white_radial_mean)
 
 
+@cache
 def _cos_cos_classes():
     """(E ab, E a^2 b^2) of two 1D factors of a cos-cos lattice function: |k| = |l| = 0, |k| = |l| > 0, |k| != |l|.
 
@@ -235,6 +235,17 @@ def _cos_cos_classes():
                                       for a, b in ((0, 0), (1, 1), (0, 1), (1, 2)))
     assert zero_other == other, "the cos-cos covariance classes need a zero-frequency case of their own"
     return same0, same, other
+
+
+@cache
+def _white_forms(basis: str, n_samples: int):
+    """The exact pieces every ring needs at this N, evaluated once: E P(k != 0) and the pair covariances."""
+    if basis == "complex":
+        mean = float(general_mean_power("complex").subs(N_symbol, n_samples))  # any f with E f = 0, E |f|^2 = 1
+        return mean, tuple(float(complex_pair_covariance(r).subs(N_symbol, n_samples))
+                           for r in ("same", "opposite", "other"))
+    mean = float(general_mean_power("real").subs(N_symbol, n_samples))
+    return mean, sp.lambdify((rho, cross), general_covariance().subs(N_symbol, n_samples), modules="numpy")
 
 
 def _covariance_sums(basis: str, vectors: np.ndarray, n_samples: int) -> tuple[float, float]:
@@ -249,12 +260,11 @@ def _covariance_sums(basis: str, vectors: np.ndarray, n_samples: int) -> tuple[f
         return 0.0, 0.0
     key = lambda v: v[:, 0] * (1 << 32) + v[:, 1]  # noqa: E731
     if basis == "complex":
-        same, opposite, other = (float(complex_pair_covariance(r).subs(N_symbol, n_samples))
-                                 for r in ("same", "opposite", "other"))
+        same, opposite, other = _white_forms(basis, n_samples)[1]
         opposites = int(np.isin(key(-vectors), key(vectors)).sum())
         return n * same, n * same + opposites * opposite + (n * n - n - opposites) * other
     (_, c0), (_, c1), (_, c_other) = _cos_cos_classes()
-    g = sp.lambdify((rho, cross), general_covariance().subs(N_symbol, n_samples), modules="numpy")
+    g = _white_forms(basis, n_samples)[1]
     u, w = np.abs(vectors[:, 0]), np.abs(vectors[:, 1])
     count = lambda a: np.unique(a, return_inverse=True, return_counts=True)  # noqa: E731
     _, iu, cu = count(u)
@@ -277,9 +287,7 @@ def white_ring(basis: str, vectors: np.ndarray, n_samples: int, runs_k: int) -> 
     """
     vectors = np.asarray(vectors, dtype=np.int64).reshape(-1, 2)
     dc = (vectors == 0).all(axis=1)
-    mean_nonzero = float((torus_mean_power("complex").subs({omega1: 1, omega2: 0, N_symbol: n_samples})
-                          if basis == "complex" else general_mean_power("real").subs(N_symbol, n_samples)))
-    means = np.where(dc, float(n_samples), mean_nonzero)
+    means = np.where(dc, float(n_samples), _white_forms(basis, n_samples)[0])
     trace, total = (s / runs_k for s in _covariance_sums(basis, vectors[~dc], n_samples))
     n = len(vectors)
     variance = unbiased_variance_expectation(trace, total, means) if n >= 2 else None
