@@ -123,23 +123,20 @@ def test_ring_index_is_exact_at_the_edges():
 def test_dc_ring_expectation_by_monte_carlo():
     """Seeded check of ring 0's E s^2 (it holds P(0) = N) at N = 16, K = 2, with a negative control.
 
-    4000 repetitions; z = (mean - exact) / SE must lie within 4 (one check, no family);
-    the control drops the spread of the means (what counting only covariances would give),
-    and must be rejected.
+    20000 repetitions, the 9 values of psa's ring 0 (|k| < 2) by a direct sum; z = (mean -
+    exact) / SE must lie within 4 (one check, no family); the control drops the spread of
+    the means (what counting only covariances would give) and must be rejected.
     """
     from numeric.torus import white_ring
 
-    n, runs_k, reps = 16, 2, 4000
-    layout = psa_layout(n)
-    rng = stream(1, 10, 3, n, 1)
-    s2 = np.empty(reps)
-    for r in range(reps):
-        _, sizes, _, variances = ring_moments(averaged_periodogram("complex", rng.random((runs_k, n, 2)), 
-                                                                   grid_radius(layout)), layout)
-        s2[r] = variances[0]
+    n, runs_k, reps = 16, 2, 20000
+    kx, ky = np.meshgrid(np.arange(-1, 2), np.arange(-1, 2), indexing="ij")
+    members = np.stack([kx.ravel(), ky.ravel()], 1)
+    x = stream(1, 10, 3, n, 1).random((reps, runs_k, n, 2))
+    phase = np.einsum("vd,rknd->rknv", members, x)
+    power = (np.abs(np.exp(-2j * np.pi * phase).sum(axis=2)) ** 2 / n).mean(axis=1)  # (reps, 9)
+    s2 = power.var(axis=1, ddof=1)
     se = s2.std(ddof=1) / math.sqrt(reps)
-    kx, ky = np.meshgrid(np.arange(-2, 3), np.arange(-2, 3), indexing="ij")
-    members = np.stack([kx.ravel(), ky.ravel()], 1)[(kx**2 + ky**2).ravel() < 4]
     _, _, exact = white_ring("complex", members, n, runs_k)
     assert abs(s2.mean() - exact) / se < 4
     control = exact - (n - 1) ** 2 / len(members)
@@ -182,12 +179,10 @@ def test_n_equal_one_prints_no_infinite_decibels(tmp_path, capsys):
 
 def test_no_traceback_from_a_binary_file_in_a_real_process(tmp_path):
     (tmp_path / "b.txt").write_bytes(b"\x00\x01\x02binary")
-    (tmp_path / "u.txt").write_bytes("0.5 0.5\n".encode("utf-16")[:-1])  # a UTF-16 file cut mid-character
-    for name in ("b.txt", "u.txt"):
-        done = subprocess.run([sys.executable, "-m", "whitenoise_verify", "torus-rings", str(tmp_path / name)],
-                              capture_output=True, text=True)
-        assert done.returncode == 2 and "Traceback" not in done.stderr
-        assert len(done.stderr.strip().splitlines()) == 1 and name in done.stderr
+    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", "torus-rings", str(tmp_path / "b.txt")],
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and "b.txt: a binary file" in done.stderr
 
 
 def _bad_setup(tmp_path):
@@ -195,6 +190,7 @@ def _bad_setup(tmp_path):
     (tmp_path / "short.txt").write_text("0.1 0.1\n")
     (tmp_path / "off.xyz").write_text("0 0 2\n0 1 0\n")
     (tmp_path / "a-file").write_text("")
+    (tmp_path / "cut16.txt").write_bytes("0.5 0.5\n".encode("utf-16")[:-1])  # UTF-16 cut mid-character
     return files
 
 
@@ -221,6 +217,7 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("torus-rings {f} {d}/short.txt", 2, "short.txt holds 1 points but", None),
     ("torus-rings {d}/missing.txt", 2, "missing.txt: cannot be read", None),
     ("torus-rings {d}/a-file", 2, "a-file: no points in the file", None),
+    ("torus-rings {d}/cut16.txt", 2, "cut16.txt: starts with a UTF-16 byte-order mark but is not UTF-16", None),
     ("torus-rings {f} --json --csv", 2, "not allowed with argument", None),
     ("torus-rings {f} --plot {d}/nodir/out", 2, "--plot", "nodir"),
     ("torus-rings {f} --basis cos-sin", 2, "invalid choice", None),

@@ -14,8 +14,8 @@ from derivations.torus import (
     torus_mean_power, torus_variance,
 )
 from numeric.torus import (
-    expected_ring_variance, measure_rings, read_points, ring_periodograms, ring_vectors, white_noise_points,
-    write_points,
+    _cos_cos_classes, averaged_periodogram, expected_ring_variance, measure_rings, read_points, ring_periodograms,
+    ring_vectors, white_noise_points, white_ring, write_points,
 )
 
 
@@ -78,6 +78,44 @@ def test_ring_periodogram_matches_the_direct_sum():
         assert np.allclose(fast[:, i], direct, rtol=1e-9)
 
 
+@pytest.mark.parametrize("basis", ["complex", "cos-cos"])
+@pytest.mark.parametrize("r_low,width", [(1.0, 1.0), (2.5, 2.0), (0.5, 4.0), (6.0, 0.75)])
+def test_fast_ring_expectation_is_the_full_covariance_matrix(basis, r_low, width):
+    """The O(n) counting of ``white_ring`` against the n x n matrix of ``expected_ring_variance`` (its slow twin)."""
+    vectors = ring_vectors(r_low, width, 10)
+    mean, sd, variance = white_ring(basis, np.array(vectors), 24, 7)
+    assert mean == 1.0 and variance == pytest.approx(expected_ring_variance(basis, vectors, 24, 7), rel=1e-12)
+    assert sd > 0
+
+
+def test_cos_cos_classes_cover_every_pair():
+    """Each coordinate's (E ab, E a^2 b^2) depends only on |k| = |l| = 0, |k| = |l| > 0 or |k| != |l|."""
+    same0, same, other = _cos_cos_classes()
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        a, b = tuple(rng.integers(-4, 5, 2)), tuple(rng.integers(-4, 5, 2))
+        expected = [1.0, 1.0]
+        for axis in (0, 1):
+            cls = (same0 if a[axis] == 0 else same) if abs(a[axis]) == abs(b[axis]) else other
+            expected = [expected[0] * cls[0], expected[1] * cls[1]]
+        assert [float(v) for v in pair_moments("cos-cos", a, b)] == pytest.approx(expected)
+
+
+@pytest.mark.parametrize("basis", ["complex", "cos-cos"])
+def test_averaged_periodogram_grid_matches_the_direct_sum(basis):
+    points = white_noise_points(4, 15, 3)
+    grid = averaged_periodogram(basis, points, 3)
+    for a in range(-3, 4):
+        for b in range(-3, 4):
+            if basis == "complex":
+                f = np.exp(-2j * np.pi * (a * points[..., 0] + b * points[..., 1])).sum(axis=1)
+            else:
+                fa = np.sqrt(2) * np.cos(2 * np.pi * a * points[..., 0]) if a else np.ones(points.shape[:2])
+                fb = np.sqrt(2) * np.cos(2 * np.pi * b * points[..., 1]) if b else np.ones(points.shape[:2])
+                f = (fa * fb).sum(axis=1)
+            assert grid[a + 3, b + 3] == pytest.approx((np.abs(f) ** 2 / 15).mean(), rel=1e-9, abs=1e-12)
+
+
 def test_measured_rings_agree_with_the_exact_expectation():
     for m in measure_rings("cos-cos", 32, 10, 800, ((1.0, 1.0), (4.0, 1.0)), seed=2):
         assert abs(m.mean - 1) < 6 * m.mean_se
@@ -117,7 +155,7 @@ def test_torus_rings_command(tmp_path):
     files = sorted(str(p) for p in tmp_path.glob("points-*.txt"))
     assert len(files) == 3
     done = run(*files, "--rings", "3")
-    assert done.returncode == 0 and done.stdout.count("vectors") == 3
+    assert done.returncode == 0 and done.stdout.count(" <= |k| < ") == 3
     (tmp_path / "bad.txt").write_text("0.5 0.5\nzero one\n")
     done = run(str(tmp_path / "bad.txt"))
     assert done.returncode == 2 and "bad.txt:2: 'zero one'" in done.stderr
