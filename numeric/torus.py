@@ -38,27 +38,16 @@ def write_points(path: Path, points: np.ndarray) -> None:
     """One point per line, 'x y' with 17 significant digits (round-trips float64)."""
     from whitenoise_io.files import write_atomic
 
-    write_atomic(Path(path), "".join(f"{x:.17g} {y:.17g}\n" for x, y in points))
+    from .pointfiles import format_points
+
+    write_atomic(Path(path), format_points(points))
 
 
 def read_points(path: Path) -> np.ndarray:
-    """A point set written one point per line ('x y', blank lines and '#' comments allowed)."""
-    rows = []
-    for number, line in enumerate(Path(path).read_text().splitlines(), start=1):
-        text = line.split("#", 1)[0].strip()
-        if not text:
-            continue
-        fields = text.replace(",", " ").split()
-        try:
-            values = [float(v) for v in fields]
-        except ValueError:
-            values = []
-        if len(values) != 2 or not all(0.0 <= v <= 1.0 for v in values):
-            raise InvalidArgument(f"{path}:{number}: {line.strip()!r} is not a point 'x y' with 0 <= x, y <= 1")
-        rows.append(values)
-    if not rows:
-        raise InvalidArgument(f"{path}: no points in the file")
-    return np.array(rows)
+    """A point set of [0, 1)^2 in any format ``pointfiles`` reads (psa's, plain, CSV, .npy)."""
+    from .pointfiles import read_plane_points
+
+    return read_plane_points(path).points
 
 
 def ring_vectors(r_low: float, width: float, r_max: int) -> list[tuple[int, int]]:

@@ -226,6 +226,8 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("sphere-rings {d}/off.xyz --lmax 0", 2, "lmax=0 must be an integer >= 1", None),
     ("sphere-rings {d}/off.xyz --lmax 65", 2, "lmax=65 must be an integer >= 1 and <= 64", None),
     ("sphere-rings {f}", 2, "is not a point 'x y z'", None),
+    ("torus-rings {f} --N 64", 2, "--N describes generated sets and need --generate DIR", None),
+    ("sphere-rings {f} --K 2 --seed 1", 2, "--K, --seed describe generated sets", None),
 ]
 
 

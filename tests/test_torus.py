@@ -131,7 +131,7 @@ def test_point_files_round_trip(tmp_path):
 @pytest.mark.parametrize("content,message", [
     ("0.1 0.2\n0.3\n", r"p.txt:2: '0.3' is not a point"),
     ("0.1 0.2\n0.3 nan\n", r"p.txt:2: '0.3 nan'"),
-    ("1.5 0.2\n", r"p.txt:1: '1.5 0.2'"),
+    ("1.5 0.2\n", r"p.txt:1: point \(1.5, 0.2\) is outside"),
     ("# only a comment\n", "no points"),
 ])
 def test_malformed_point_files(tmp_path, content, message):

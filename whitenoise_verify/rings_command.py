@@ -21,6 +21,7 @@ from derivations.errors import InvalidArgument
 EXIT_OK = 0
 GENERATE_BYTES_PER_COORDINATE = 8 * 2  # the float64 array and its formatted text, one file at a time
 DEFAULT_LMAX, MAX_LMAX = 16, 64
+GENERATED_N, GENERATED_SETS = 256, 10
 
 
 def _parsed(name: str, convert, check=None):
@@ -69,11 +70,11 @@ def _common(p: argparse.ArgumentParser, what: str, default_n: int) -> None:
     output.add_argument("--csv", action="store_true", help="print the table as CSV")
     p.add_argument("--plot", metavar="OUT", help="also draw OUT.png and OUT.pdf (and the periodogram image on the torus)")
     p.add_argument("--generate", metavar="DIR", help=f"instead, write white-noise {what} to DIR (no files may be given)")
-    p.add_argument("--N", dest="n_samples", type=_parsed("N", _count, _at_least("N", 1)), default=default_n,
+    p.add_argument("--N", dest="n_samples", type=_parsed("N", _count, _at_least("N", 1)),
                    help=f"points per generated set (default {default_n})")
-    p.add_argument("--K", dest="sets", type=_parsed("K", _count, _at_least("K", 1)), default=10,
-                   help="generated sets (default 10)")
-    p.add_argument("--seed", type=_parsed("seed", _count, _seed), default=0, help="seed of the generated sets (default 0)")
+    p.add_argument("--K", dest="sets", type=_parsed("K", _count, _at_least("K", 1)),
+                   help=f"generated sets (default {GENERATED_SETS})")
+    p.add_argument("--seed", type=_parsed("seed", _count, _seed), help="seed of the generated sets (default 0)")
 
 
 def add_parser(subparsers) -> None:
@@ -91,7 +92,7 @@ def add_parser(subparsers) -> None:
     torus.add_argument("--wrap", action="store_true", help="take coordinates modulo 1 instead of refusing them")
     torus.add_argument("--band-sets", type=_parsed("band-sets", _count, _at_least("band-sets", 10, 10000)), default=64,
                        help="white-noise simulations behind the anisotropy band of --plot (default 64)")
-    _common(torus, "point sets on the torus", 256)
+    _common(torus, "point sets on the torus", GENERATED_N)
     sphere = subparsers.add_parser(
         "sphere-rings", help="radial mean and anisotropy per degree l of point sets on the sphere against exact white noise")
     sphere.add_argument("files", nargs="*", help="K files of one N of unit vectors ('x y z' lines, CSV, .npy)")
@@ -99,7 +100,7 @@ def add_parser(subparsers) -> None:
                         help=f"largest degree (default {DEFAULT_LMAX}, at most {MAX_LMAX})")
     sphere.add_argument("--normalize", action="store_true", help="scale the vectors onto the sphere instead of refusing "
                                                                  "those off it by more than 1e-6")
-    _common(sphere, "point sets on the sphere", 256)
+    _common(sphere, "point sets on the sphere", GENERATED_N)
 
 
 def run(args) -> int:
@@ -107,7 +108,15 @@ def run(args) -> int:
         if args.files:
             raise InvalidArgument(f"--generate {args.generate!r} writes point sets and reads none; "
                                   f"drop the files ({args.files[0]}, ...) or --generate")
+        args.n_samples = GENERATED_N if args.n_samples is None else args.n_samples
+        args.sets = GENERATED_SETS if args.sets is None else args.sets
+        args.seed = 0 if args.seed is None else args.seed
         return _generate(args)
+    given = [f"--{name}" for name, value in (("N", args.n_samples), ("K", args.sets), ("seed", args.seed))
+             if value is not None]
+    if given:
+        raise InvalidArgument(f"{', '.join(given)} describe{'s' if len(given) == 1 else ''} generated sets and need "
+                              f"--generate DIR; with point files, N and K come from the files")
     if not args.files:
         raise InvalidArgument(f"{args.command} needs point files, or --generate DIR")
     return _sphere(args) if args.command == "sphere-rings" else _torus(args)
