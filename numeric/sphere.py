@@ -114,73 +114,113 @@ def degree_modes(lmax: int) -> list[tuple[int, int]]:
     return [(l, m) for l in range(1, lmax + 1) for m in range(-l, l + 1)]
 
 
-def normalized_legendre(lmax: int, t: np.ndarray) -> dict[tuple[int, int], np.ndarray]:
-    """Q_lm(t), m >= 0, with E Q_lm^2 = 1 for t uniform on [-1, 1]: sqrt((2l+1)(l-m)!/(l+m)!) |P_l^m(t)| up to sign.
+def normalized_legendre(lmax: int, t: np.ndarray, degrees=None):
+    """Yield (l, m, Q_lm(t)) for m >= 0 and l in ``degrees`` (default 0 .. lmax), E Q_lm^2 = 1 for t uniform on [-1, 1].
 
-    The standard stable recurrences of fully normalized associated Legendre functions:
-    Q_mm from Q_m-1,m-1 by sqrt((2m+1)/(2m)) sin(theta), Q_m+1,m = sqrt(2m+3) t Q_mm, then
-    Q_lm = a (t Q_l-1,m - b Q_l-2,m).  The sign (Condon-Shortley phase) is dropped: only
-    squares of sums enter a periodogram.
+    Q_lm = sqrt((2l+1)(l-m)!/(l+m)!) |P_l^m| up to sign, by the standard stable recurrences
+    of fully normalized associated Legendre functions: Q_mm from Q_m-1,m-1 by
+    sqrt((2m+1)/(2m)) sin(theta), Q_m+1,m = sqrt(2m+3) t Q_mm, then Q_lm = a (t Q_l-1,m -
+    b Q_l-2,m).  No Condon-Shortley phase (only squares of sums enter a periodogram).  Only
+    two columns are held at a time, so memory is a few arrays of the points' size.
     """
+    wanted = set(range(lmax + 1)) if degrees is None else set(degrees)
     s = np.sqrt(np.clip(1.0 - t * t, 0.0, None))
-    q = {(0, 0): np.ones_like(t)}
-    for m in range(1, lmax + 1):
-        q[m, m] = np.sqrt((2 * m + 1) / (2 * m)) * s * q[m - 1, m - 1]
-    for m in range(0, lmax):
-        q[m + 1, m] = np.sqrt(2 * m + 3) * t * q[m, m]
-        for l in range(m + 2, lmax + 1):
-            a = np.sqrt((4 * l * l - 1) / (l * l - m * m))
-            b = np.sqrt(((l - 1) ** 2 - m * m) / (4 * (l - 1) ** 2 - 1))
-            q[l, m] = a * (t * q[l - 1, m] - b * q[l - 2, m])
-    return q
+    diagonal = np.ones_like(t)
+    for m in range(0, lmax + 1):
+        if m:
+            diagonal = np.sqrt((2 * m + 1) / (2 * m)) * s * diagonal
+        if m in wanted:
+            yield m, m, diagonal
+        previous, current = diagonal, np.sqrt(2 * m + 3) * t * diagonal
+        for l in range(m + 1, lmax + 1):
+            if l > m + 1:
+                a = np.sqrt((4 * l * l - 1) / (l * l - m * m))
+                b = np.sqrt(((l - 1) ** 2 - m * m) / (4 * (l - 1) ** 2 - 1))
+                previous, current = current, a * (t * current - b * previous)
+            if l in wanted:
+                yield l, m, current
 
 
-def real_harmonics(lmax: int, cos_theta: np.ndarray, azimuth: np.ndarray) -> np.ndarray:
-    """Y_lm at the points for every mode of ``degree_modes(lmax)``: shape (modes, points), E Y^2 = 1.
+def real_harmonics(lmax: int, cos_theta: np.ndarray, azimuth: np.ndarray, degrees=None) -> np.ndarray:
+    """Y_lm at the points for the modes of ``degree_modes(lmax)`` (or of ``degrees`` only): shape (modes, points).
 
     sqrt 2 cos(m phi) Q_lm for m > 0, Q_l0, sqrt 2 sin(|m| phi) Q_l|m| for m < 0, as in
-    ``derivations.sphere.harmonic`` (up to sign).
+    ``derivations.sphere.harmonic`` (whose sign may differ), E Y^2 = 1.
     """
-    q = normalized_legendre(lmax, cos_theta)
-    rows = []
-    for l, m in degree_modes(lmax):
-        angular = 1.0 if m == 0 else np.sqrt(2.0) * (np.cos(m * azimuth) if m > 0 else np.sin(-m * azimuth))
-        rows.append(q[l, abs(m)] * angular)
-    return np.array(rows)
+    degrees = list(range(1, lmax + 1)) if degrees is None else list(degrees)
+    modes = [(l, m) for l in degrees for m in range(-l, l + 1)]
+    row = {mode: i for i, mode in enumerate(modes)}
+    out = np.empty((len(modes),) + np.shape(cos_theta))
+    for l, m, q in normalized_legendre(lmax, cos_theta, degrees):
+        if m == 0:
+            out[row[l, 0]] = q
+        else:
+            out[row[l, m]] = np.sqrt(2.0) * np.cos(m * azimuth) * q
+            out[row[l, -m]] = np.sqrt(2.0) * np.sin(m * azimuth) * q
+    return out
 
 
 def _angles(vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.clip(vectors[..., 2], -1.0, 1.0), np.arctan2(vectors[..., 1], vectors[..., 0])
 
 
-def averaged_degree_periodogram(point_sets: np.ndarray, lmax: int, chunk: int = 4096) -> np.ndarray:
-    """The K-averaged periodogram (sum_j Y_lm(x_j))^2 / N of unit vectors (K, N, 3), per mode of ``degree_modes``."""
+POINTS_PER_CHUNK = 1 << 18
+"""Point values held per array while summing harmonics (2 MiB each, a handful of arrays)."""
+
+
+def _harmonic_sums(cos_theta: np.ndarray, azimuth: np.ndarray, lmax: int) -> np.ndarray:
+    """sum over the last axis of Y_lm, for every mode of ``degree_modes(lmax)``: shape (..., modes).
+
+    Sums are accumulated column by column of the recurrence, so no (modes x points) array exists.
+    """
+    row = {mode: i for i, mode in enumerate(degree_modes(lmax))}
+    out = np.empty(cos_theta.shape[:-1] + (len(row),))
+    trig = {}
+    for l, m, q in normalized_legendre(lmax, cos_theta, range(1, lmax + 1)):
+        if m == 0:
+            out[..., row[l, 0]] = q.sum(axis=-1)
+            continue
+        if m not in trig:
+            trig = {m: (np.sqrt(2.0) * np.cos(m * azimuth), np.sqrt(2.0) * np.sin(m * azimuth))}
+        cos_m, sin_m = trig[m]
+        out[..., row[l, m]] = (q * cos_m).sum(axis=-1)
+        out[..., row[l, -m]] = (q * sin_m).sum(axis=-1)
+    return out
+
+
+def averaged_degree_periodogram(point_sets: np.ndarray, lmax: int) -> np.ndarray:
+    """The K-averaged periodogram (sum_j Y_lm(x_j))^2 / N of unit vectors (K, N, 3), per mode of ``degree_modes``.
+
+    All K sets go through the recurrence together (arrays of shape (K, chunk)), the points in
+    chunks so memory stays bounded whatever K, N and lmax.
+    """
     sets, n_samples, _ = point_sets.shape
-    total = np.zeros(len(degree_modes(lmax)))
-    for points in point_sets:
-        sums = np.zeros_like(total)
-        for start in range(0, n_samples, chunk):  # bounded memory: modes x chunk values at a time
-            sums += real_harmonics(lmax, *_angles(points[start:start + chunk])).sum(axis=1)
-        total += sums**2
-    return total / (sets * n_samples)
+    chunk = max(1, POINTS_PER_CHUNK // sets)
+    sums = np.zeros((sets, len(degree_modes(lmax))))
+    for start in range(0, n_samples, chunk):
+        sums += _harmonic_sums(*_angles(point_sets[:, start:start + chunk]), lmax)
+    return (sums**2).mean(axis=0) / n_samples
 
 
 @cache
 def degree_cross_moments(l: int) -> np.ndarray:
     """E Y_la^2 Y_lb^2 for all orders a, b of degree l (diagonal: kappa_la), by exact quadrature.
 
-    Y_a^2 Y_b^2 is a polynomial of degree 4l in t times a trigonometric polynomial of
-    degree <= 4l in phi: Gauss-Legendre with 2l + 1 nodes (exact to degree 4l + 1) times the
-    uniform (4l + 1)-point rule in phi (exact below degree 4l + 1) integrates it exactly,
-    up to rounding.  The tests compare it with the SymPy values for l <= 4.
+    The measure is a product, so E = E_t[Q_l|a|^2 Q_l|b|^2] E_phi[T_a^2 T_b^2].  The t part is a
+    polynomial of degree 4l: Gauss-Legendre with 2l + 1 nodes is exact to degree 4l + 1.  The
+    phi part is a trigonometric polynomial of degree <= 4l: the uniform (4l + 1)-point rule is
+    exact below degree 4l + 1.  Exact up to rounding; the tests compare with SymPy for l <= 4.
     """
     nodes, weights = np.polynomial.legendre.leggauss(2 * l + 1)
+    q = {m: values for _, m, values in normalized_legendre(l, nodes, [l])}
+    orders = range(-l, l + 1)
+    t_part = np.array([q[abs(m)] ** 2 for m in orders])
+    over_t = (t_part * (weights / 2)) @ t_part.T
     phis = 2 * np.pi * np.arange(4 * l + 1) / (4 * l + 1)
-    t_grid, phi_grid = np.meshgrid(nodes, phis, indexing="ij")
-    w = (np.outer(weights / 2, np.full(len(phis), 1 / len(phis)))).ravel()
-    first = sum(2 * k + 1 for k in range(1, l))  # the offset of degree l in ``degree_modes``
-    squares = real_harmonics(l, t_grid.ravel(), phi_grid.ravel())[first:first + 2 * l + 1] ** 2
-    return (squares * w) @ squares.T
+    trig = np.array([np.ones_like(phis) if m == 0 else 2 * (np.cos(m * phis) if m > 0 else np.sin(-m * phis)) ** 2
+                     for m in orders])
+    over_phi = trig @ trig.T / len(phis)
+    return over_t * over_phi
 
 
 @dataclass(frozen=True)
@@ -205,6 +245,14 @@ class DegreeRow:
         return float(10 * np.log10(self.white_ring_variance / self.white_radial_mean**2))
 
 
+@cache
+def _degree_forms(n_samples: int):
+    from derivations import N
+
+    return (sp.lambdify(cross, general_covariance().subs({rho: 0, N: n_samples}), modules="numpy"),
+            sp.lambdify(kappa, general_variance("real").subs(N, n_samples), modules="numpy"))
+
+
 def white_degree(l: int, n_samples: int, runs_k: int) -> tuple[float, float, float]:
     """Exact white noise on degree l: (E radial mean, SD of the radial mean, E unbiased variance over m).
 
@@ -214,8 +262,7 @@ def white_degree(l: int, n_samples: int, runs_k: int) -> tuple[float, float, flo
     from derivations import N
 
     c = degree_cross_moments(l)
-    pair = sp.lambdify(cross, general_covariance().subs({rho: 0, N: n_samples}), modules="numpy")
-    variance = sp.lambdify(kappa, general_variance("real").subs(N, n_samples), modules="numpy")
+    pair, variance = _degree_forms(n_samples)
     cov = np.where(np.eye(len(c), dtype=bool), variance(c), pair(c)) / runs_k
     means = np.full(len(c), exact_mean(n_samples))
     return float(means.mean()), float(np.sqrt(cov.sum()) / len(c)), \
