@@ -182,8 +182,9 @@ def read_point_sets(paths, reader, **options) -> tuple[list[PointFile], np.ndarr
     if len(sizes) > 1:
         first = files[0]
         other = next(f for f in files if len(f.points) != len(first.points))
-        raise InvalidArgument(f"{other.path} holds {len(other.points)} points but {first.path} holds "
-                              f"{len(first.points)}: the K averaged sets must have one N")
+        plural = lambda n: f"{n} point{'s' if n != 1 else ''}"  # noqa: E731
+        raise InvalidArgument(f"{other.path} holds {plural(len(other.points))} but {first.path} holds "
+                              f"{plural(len(first.points))}: the K averaged sets must have one N")
     return files, np.stack([f.points for f in files])
 
 

@@ -138,13 +138,13 @@ def grid_radius(layout: RingLayout) -> int:
     return max(1, math.ceil(layout.outer))
 
 
-def check_grid_memory(k_max: int, n_samples: int) -> None:
+def check_grid_memory(k_max: int, n_samples: int, remedy: str = "use fewer or narrower rings") -> None:
     modes = 2 * k_max + 1
     needed = GRID_BYTES_PER_VECTOR * modes**2 + 40 * n_samples
     if needed > validation.MEMORY_LIMIT_BYTES:
         raise InvalidArgument(f"rings out to |k| = {k_max} need a {modes} x {modes} grid of wavevectors, about "
                               f"{needed / 2**30:.1f} GiB (limit {validation.MEMORY_LIMIT_BYTES / 2**30:.0f} GiB); "
-                              f"use fewer or narrower rings")
+                              f"{remedy}")
 
 
 def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int, eps: float = 1e-12) -> np.ndarray:

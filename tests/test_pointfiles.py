@@ -106,7 +106,7 @@ def test_wrap_takes_coordinates_modulo_one(tmp_path):
 def test_sets_of_different_sizes_are_refused(tmp_path):
     (tmp_path / "a.txt").write_text(_text(POINTS))
     (tmp_path / "b.txt").write_text(_text(POINTS[:2]))
-    with pytest.raises(InvalidArgument, match=r"b.txt holds 2 points but .*a.txt holds 3: the K averaged sets"):
+    with pytest.raises(InvalidArgument, match=r"b.txt holds 2 points but .*a.txt holds 3 points: the K averaged sets"):
         read_point_sets([tmp_path / "a.txt", tmp_path / "b.txt"], read_plane_points)
     files, stacked = read_point_sets([tmp_path / "a.txt"] * 2, read_plane_points)
     assert stacked.shape == (2, 3, 2) and len(files) == 2

@@ -214,7 +214,7 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("torus-rings {f} --ring-width 5000 --rings 2", 2, "grid of wavevectors", None),
     ("torus-rings {f} --psa --rings 3", 2, "--psa sets psa's rings; it cannot be combined", None),
     ("torus-rings {f} --psa --ring-width 2", 2, "cannot be combined with --ring-width", None),
-    ("torus-rings {f} {d}/short.txt", 2, "short.txt holds 1 points but", None),
+    ("torus-rings {f} {d}/short.txt", 2, "short.txt holds 1 point but", None),
     ("torus-rings {d}/missing.txt", 2, "missing.txt: cannot be read", None),
     ("torus-rings {d}/a-file", 2, "a-file: no points in the file", None),
     ("torus-rings {d}/cut16.txt", 2, "cut16.txt: starts with a UTF-16 byte-order mark but is not UTF-16", None),
@@ -226,6 +226,7 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("sphere-rings {d}/off.xyz --lmax 0", 2, "lmax=0 must be an integer >= 1", None),
     ("sphere-rings {d}/off.xyz --lmax 65", 2, "lmax=65 must be an integer >= 1 and <= 64", None),
     ("sphere-rings {f}", 2, "is not a point 'x y z'", None),
+    ("torus-rings {d}/big.npy --psa", 2, "psa's rings reach |k| = int(5 sqrt N) at N = 300000", None),
     ("torus-rings {f} --N 64", 2, "--N describes generated sets and need --generate DIR", None),
     ("sphere-rings {f} --K 2 --seed 1", 2, "--K, --seed describe generated sets", None),
 ]
@@ -234,6 +235,8 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
 @pytest.mark.parametrize("argv,code,fragment,absent", BAD, ids=[b[0] for b in BAD])
 def test_bad_input_is_one_line_and_leaves_nothing(tmp_path, capsys, argv, code, fragment, absent):
     files = _bad_setup(tmp_path)
+    if "big.npy" in argv:
+        np.save(tmp_path / "big.npy", np.full((300000, 2), 0.5))
     before = set(tmp_path.rglob("*"))
     words = [w for word in argv.split() for w in (files if word == "{f}" else [word.replace("{d}", str(tmp_path))])]
     returned, _, err = _run(capsys, *words)

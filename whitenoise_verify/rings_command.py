@@ -180,7 +180,8 @@ def _torus(args) -> int:
     files, stacked = read_point_sets(args.files, read_plane_points, wrap=args.wrap)
     n_samples = stacked.shape[1]
     layout = _layout(args, n_samples)
-    check_grid_memory(grid_radius(layout), n_samples)
+    check_grid_memory(grid_radius(layout), n_samples, f"psa's rings reach |k| = int(5 sqrt N) at N = {n_samples}: "
+                      f"use --ring-width and --rings instead" if args.psa else "use fewer or narrower rings")
     rows, grid = measure_layout(args.basis, stacked, layout)
     result = _torus_json(files, n_samples, args.basis, layout, rows)
     if args.plot:
@@ -274,11 +275,8 @@ def _save(figures, base) -> None:
 
     for suffix_name, figure in figures:
         for ext in (".png", ".pdf"):
-            path = base.with_name(base.name + suffix_name + ext)
-            try:
-                print(f"wrote {save_figure_atomic(figure, path)}", file=sys.stderr)
-            except OSError as error:
-                raise InvalidArgument(f"--plot {str(base)!r}: cannot write {path} ({error.strerror or error})") from None
+            # an OSError here (disk full, permissions) is the environment's, left to the command's handler
+            print(f"wrote {save_figure_atomic(figure, base.with_name(base.name + suffix_name + ext))}", file=sys.stderr)
         plt.close(figure)
 
 
