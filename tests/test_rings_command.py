@@ -254,3 +254,25 @@ def test_good_inputs_mirror(tmp_path, capsys):
     assert _run(capsys, "torus-rings", "--generate", str(tmp_path / "g"), "--K", "2e0", "--N", "8")[0] == 0
     assert len(list((tmp_path / "g").glob("points-*.txt"))) == 2
     assert _run(capsys, "sphere-rings", str(tmp_path / "off.xyz"), "--normalize", "--lmax", "2")[0] == 0
+
+
+def test_every_format_gives_the_same_rings(tmp_path, capsys):
+    """The same two sets as psa files, plain, CSV with and without header, CRLF and .npy: identical rings."""
+    sets = stream(0, 10, 3, 100, 6).random((2, 100, 2))
+    writers = {
+        "psa": lambda p, x: p.write_text(f"{len(x)}\n" + format_points(x)),
+        "plain": lambda p, x: p.write_text(format_points(x)),
+        "csv": lambda p, x: p.write_text(format_points(x).replace(" ", ",")),
+        "header": lambda p, x: p.write_text("x,y\n" + format_points(x).replace(" ", ", ")),
+        "crlf": lambda p, x: p.write_bytes(format_points(x).replace("\n", "\r\n").encode()),
+        "npy": lambda p, x: np.save(p, x),
+    }
+    results = {}
+    for name, write in writers.items():
+        paths = [tmp_path / f"{name}-{i}{'.npy' if name == 'npy' else '.txt'}" for i in range(2)]
+        for path, points in zip(paths, sets):
+            write(path, points)
+        code, out, _ = _run(capsys, "torus-rings", "--psa", "--json", *map(str, paths))
+        assert code == 0
+        results[name] = json.loads(out)["rings"]
+    assert all(rings == results["psa"] for rings in results.values())
