@@ -47,7 +47,8 @@ def _decode(path: str, raw: bytes) -> str:
         except UnicodeDecodeError:
             raise InvalidArgument(f"{path}: starts with a UTF-16 byte-order mark but is not UTF-16 text") from None
     if b"\x00" in raw:
-        raise InvalidArgument(f"{path}: a binary file (it contains NUL bytes), not a text file of points")
+        raise InvalidArgument(f"{path}: a binary file (it contains NUL bytes; UTF-16 text needs a byte-order mark), "
+                              f"not a text file of points")
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as error:
@@ -105,8 +106,8 @@ def _read_text(path: str, raw: bytes, columns: int) -> tuple[str, np.ndarray, li
     if _is_count_line(first) and not csv:
         count, count_line, lines, kind = int(first[0]), lines[0][0], lines[1:], "psa"
         if count != len(lines):
-            raise InvalidArgument(f"{path}:{count_line}: the psa count line says {count} points, "
-                                  f"the file holds {len(lines)} point lines")
+            raise InvalidArgument(f"{path}:{count_line}: the psa count line says {count} point"
+                                  f"{'s' if count != 1 else ''}, the file holds {len(lines)} point lines")
     elif csv and all(_number(f) is None for f in first):
         lines, kind = lines[1:], "csv with header"
     if not lines:
