@@ -43,7 +43,11 @@ def white_torus_band(basis: str, n_samples: int, runs_k: int, layout, sets: int,
         grid = averaged_periodogram(basis, rng.random((runs_k, n_samples, 2)), k_max, eps=1e-6)
         _, _, means, variances = ring_moments(grid, layout)
         values[s] = _db(variances, means)
-    return np.nanpercentile(values, BAND_PERCENTILES, axis=0) if np.isfinite(values).any() else values[:2] * np.nan
+    band = np.full((2, layout.count), np.nan)
+    defined = np.isfinite(values).any(axis=0)  # rings with no vectors, or no variance (N = 1), have no band
+    if defined.any():
+        band[:, defined] = np.nanpercentile(values[:, defined], BAND_PERCENTILES, axis=0)
+    return band
 
 
 def white_sphere_band(n_samples: int, runs_k: int, lmax: int, sets: int, seed: int = 0) -> np.ndarray:

@@ -9,6 +9,7 @@ import json
 import math
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -64,7 +65,10 @@ def _write_sets(directory, sets, header=True) -> list[str]:
 
 
 def _run(capsys, *argv) -> tuple[int, str, str]:
-    code = main(list(argv))
+    """main(argv): exit code, stdout, stderr; any warning raised on the way is an error of the command."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code = main(list(argv))
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -166,6 +170,13 @@ def test_plot_writes_both_pictures(tmp_path, capsys):
     assert names == ["rings-periodogram.pdf", "rings-periodogram.png", "rings.pdf", "rings.png"]
     assert all((tmp_path / name).stat().st_size > 1000 for name in names)
     assert not list(tmp_path.glob(".*"))  # no temporary left
+
+
+def test_plot_with_empty_rings_warns_nothing(tmp_path, capsys):
+    files = _write_sets(tmp_path, stream(0, 10, 3, 64, 7).random((1, 64, 2)))
+    code, _, err = _run(capsys, "torus-rings", *files, "--ring-width", "0.1", "--rings", "3", "--plot",
+                        str(tmp_path / "w"), "--band-sets", "10")
+    assert code == 0 and "Warning" not in err and (tmp_path / "w.png").exists()
 
 
 def test_n_equal_one_prints_no_infinite_decibels(tmp_path, capsys):
