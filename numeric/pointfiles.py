@@ -170,7 +170,8 @@ def read_sphere_points(path: str | Path, normalize: bool = False) -> PointFile:
     if off.any():
         row = int(np.argmax(off))
         hint = "the zero vector has no direction" if normalize else "--normalize scales the vectors onto it"
-        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({', '.join(repr(float(v)) for v in points[row])})"
+        shown = ", ".join(repr(float(v)) for v in points[row])
+        raise InvalidArgument(f"{_where(str(path), kind, lines, row)}: point ({shown})"
                               f" has |x| = {float(norms[row])!r}, off the unit sphere by more than "
                               f"{SPHERE_TOLERANCE:g}; {hint}")
     return PointFile(str(path), kind, points / norms[:, None] if normalize else points)

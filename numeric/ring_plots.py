@@ -113,7 +113,8 @@ def torus_rings_figure(rows, band, n_samples: int, runs_k: int, basis: str, layo
         shown = lambda v, f: "none" if v is None else format(v, f)  # noqa: E731
         top.text(0.99, 0.03, f"ring {dc_ring.r_low:g} <= |k| < {dc_ring.r_high:g} (holds k = 0, P(0) = N):\n"
                  f"radial mean {shown(dc_ring.radial_mean, '.4g')} (white {shown(dc_ring.white_radial_mean, '.4g')}), "
-                 f"anisotropy {shown(dc_ring.anisotropy_db, '.2f')} dB (white {shown(dc_ring.white_anisotropy_db, '.2f')})",
+                 f"anisotropy {shown(dc_ring.anisotropy_db, '.2f')} dB "
+                 f"(white {shown(dc_ring.white_anisotropy_db, '.2f')})",
                  transform=top.transAxes, ha="right", fontsize=8, bbox=dict(fc="white", ec="0.6"))
     scale = 2 / np.sqrt(n_samples)
     secondary = top.secondary_xaxis("top", functions=(lambda k: k * scale, lambda f: f / scale))
@@ -135,7 +136,8 @@ def periodogram_image(grid: np.ndarray, n_samples: int, runs_k: int, basis: str,
     top = positive.max() if positive.size else 1.0
     image = ax.imshow(np.clip(grid, floor, top).T, origin="lower", cmap="magma", norm=LogNorm(vmin=floor, vmax=top),
                       extent=(low - 0.5, high + 0.5, low - 0.5, high + 0.5), interpolation="nearest")
-    ax.plot([0], [0], marker="o", mfc="none", mec="cyan", ms=9, mew=1.5, label=f"k = 0: P = N = {n_samples} (off the colour scale)")
+    ax.plot([0], [0], marker="o", mfc="none", mec="cyan", ms=9, mew=1.5,
+            label=f"k = 0: P = N = {n_samples} (off the colour scale)")
     ax.set_xlabel("k_x")
     ax.set_ylabel("k_y")
     ax.set_title(f"K-averaged periodogram, K = {runs_k}, N = {n_samples}, {basis} basis", fontsize=10)

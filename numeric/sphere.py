@@ -259,8 +259,6 @@ def white_degree(l: int, n_samples: int, runs_k: int) -> tuple[float, float, flo
     Cov of two modes from the general theorem with rho = 0 (orthogonal) and c = E Y_a^2 Y_b^2;
     a mode with itself is Var P = 2 - (3 - kappa_lm)/N.
     """
-    from derivations import N
-
     c = degree_cross_moments(l)
     pair, variance = _degree_forms(n_samples)
     cov = np.where(np.eye(len(c), dtype=bool), variance(c), pair(c)) / runs_k

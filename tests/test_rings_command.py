@@ -17,7 +17,6 @@ import pytest
 from numeric.pointfiles import format_points
 from numeric.rings import psa_layout, width_layout
 from numeric.streams import stream
-from numeric.torus import averaged_periodogram, grid_radius, ring_moments
 from whitenoise_verify.cli import main
 
 
@@ -86,7 +85,8 @@ def test_psa_rings_match_a_direct_sum(tmp_path, capsys, n, width):
     for i, ring in enumerate(result["rings"]):
         size, mean, aniso = direct["rings"][i]
         assert ring["vectors"] == size
-        assert ring["r_low"] == pytest.approx(i * direct["dx"]) and ring["r_high"] == pytest.approx((i + 1) * direct["dx"])
+        assert ring["r_low"] == pytest.approx(i * direct["dx"])
+        assert ring["r_high"] == pytest.approx((i + 1) * direct["dx"])
         assert ring["radial_mean"] == pytest.approx(mean, rel=1e-9)
         assert ring["anisotropy_db"] == pytest.approx(aniso, abs=1e-8)
         white_mean, white_db = white_reference(size, i == 0, n, 3)

@@ -11,7 +11,7 @@ from scipy import special
 from derivations.sphere import cross_fourth_moment, harmonic, phi, t
 from numeric.pointfiles import format_points
 from numeric.sphere import (
-    averaged_degree_periodogram, degree_cross_moments, degree_modes, expected_ring_variance, measure_degrees,
+    degree_cross_moments, degree_modes, expected_ring_variance, measure_degrees,
     real_harmonics, uniform_sphere_points, white_degree,
 )
 from numeric.streams import stream
@@ -94,7 +94,8 @@ def test_sphere_rings_command(tmp_path, capsys):
     assert main(["sphere-rings", *files, "--lmax", "5", "--json", "--plot", str(tmp_path / "s")]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["N"] == 50 and result["K"] == 3 and [d["l"] for d in result["degrees"]] == [1, 2, 3, 4, 5]
-    assert {"radial_mean", "anisotropy_db", "white_radial_mean", "white_anisotropy_db", "modes"} <= set(result["degrees"][0])
+    fields = {"radial_mean", "anisotropy_db", "white_radial_mean", "white_anisotropy_db", "modes"}
+    assert fields <= set(result["degrees"][0])
     assert (tmp_path / "s.png").stat().st_size > 1000 and (tmp_path / "s.pdf").exists()
     np.save(tmp_path / "v.npy", uniform_sphere_points(0, 50, 1)[0])
     (tmp_path / "v.csv").write_text("x,y,z\n" + format_points(uniform_sphere_points(1, 50, 1)[0]).replace(" ", ","))

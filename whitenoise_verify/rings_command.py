@@ -68,8 +68,12 @@ def _common(p: argparse.ArgumentParser, what: str, default_n: int) -> None:
     output = p.add_mutually_exclusive_group()
     output.add_argument("--json", action="store_true", help="print the result as JSON")
     output.add_argument("--csv", action="store_true", help="print the table as CSV")
-    p.add_argument("--plot", metavar="OUT", help="also draw OUT.png and OUT.pdf (and the periodogram image on the torus)")
-    p.add_argument("--generate", metavar="DIR", help=f"instead, write white-noise {what} to DIR (no files may be given)")
+    p.add_argument("--plot", metavar="OUT",
+                   help="also draw OUT.png and OUT.pdf (and the periodogram image on the torus)")
+    p.add_argument("--band-sets", type=_parsed("band-sets", _count, _at_least("band-sets", 10, 10000)), default=64,
+                   help="white-noise simulations behind the anisotropy band of --plot (default 64)")
+    p.add_argument("--generate", metavar="DIR",
+                   help=f"instead, write white-noise {what} to DIR (no files may be given)")
     p.add_argument("--N", dest="n_samples", type=_parsed("N", _count, _at_least("N", 1)),
                    help=f"points per generated set (default {default_n})")
     p.add_argument("--K", dest="sets", type=_parsed("K", _count, _at_least("K", 1)),
@@ -86,20 +90,20 @@ def add_parser(subparsers) -> None:
     torus.add_argument("--psa", action="store_true",
                        help="psa's default rings: width int(5 sqrt N) / int(0.5 int(5 sqrt N)) from |k| = 0, k = 0 in "
                             "ring 0 (with --generate: write psa's format)")
-    torus.add_argument("--ring-width", metavar="W", help="ring width in integer wavenumbers (default 1; e.g. 2, 2.5, 3/2)")
+    torus.add_argument("--ring-width", metavar="W",
+                       help="ring width in integer wavenumbers (default 1; e.g. 2, 2.5, 3/2)")
     torus.add_argument("--rings", type=_parsed("rings", _count, _at_least("rings", 1)),
                        help="number of rings from |k| = 1 (default 8); the grid they need must fit in 1 GiB")
     torus.add_argument("--wrap", action="store_true", help="take coordinates modulo 1 instead of refusing them")
-    torus.add_argument("--band-sets", type=_parsed("band-sets", _count, _at_least("band-sets", 10, 10000)), default=64,
-                       help="white-noise simulations behind the anisotropy band of --plot (default 64)")
     _common(torus, "point sets on the torus", GENERATED_N)
     sphere = subparsers.add_parser(
-        "sphere-rings", help="radial mean and anisotropy per degree l of point sets on the sphere against exact white noise")
+        "sphere-rings",
+        help="radial mean and anisotropy per degree l of point sets on the sphere against exact white noise")
     sphere.add_argument("files", nargs="*", help="K files of one N of unit vectors ('x y z' lines, CSV, .npy)")
     sphere.add_argument("--lmax", type=_parsed("lmax", _count, _at_least("lmax", 1, MAX_LMAX)), default=DEFAULT_LMAX,
                         help=f"largest degree (default {DEFAULT_LMAX}, at most {MAX_LMAX})")
-    sphere.add_argument("--normalize", action="store_true", help="scale the vectors onto the sphere instead of refusing "
-                                                                 "those off it by more than 1e-6")
+    sphere.add_argument("--normalize", action="store_true",
+                        help="scale the vectors onto the sphere instead of refusing those off it by more than 1e-6")
     _common(sphere, "point sets on the sphere", GENERATED_N)
 
 
@@ -201,7 +205,8 @@ def _torus_json(files, n_samples, basis, layout, rows) -> dict:
         "psa_frequency_scale": scale, "files": [{"path": f.path, "format": f.format} for f in files],
         "white_anisotropy_note": "white_anisotropy_db = 10 log10(E ring variance / (E radial mean)^2), exact",
         "rings": [{"r_low": r.r_low, "r_high": r.r_high, "psa_low": r.r_low * scale, "psa_high": r.r_high * scale,
-                   "vectors": r.vectors, "radial_mean": _number(r.radial_mean), "anisotropy_db": _number(r.anisotropy_db),
+                   "vectors": r.vectors, "radial_mean": _number(r.radial_mean),
+                   "anisotropy_db": _number(r.anisotropy_db),
                    "ring_variance": _number(r.ring_variance), "white_radial_mean": _number(r.white_radial_mean),
                    "white_radial_mean_sd": _number(r.white_radial_mean_sd),
                    "white_anisotropy_db": _number(r.white_anisotropy_db),
@@ -225,7 +230,8 @@ def _layout_words(layout: dict) -> str:
 
 
 def _torus_text(result: dict) -> str:
-    lines = [f"K = {result['K']} point sets of N = {result['N']} ({_formats(result['files'])}) on the torus, "
+    sets = f"point set{'s' if result['K'] != 1 else ''}"
+    lines = [f"K = {result['K']} {sets} of N = {result['N']} ({_formats(result['files'])}) on the torus, "
              f"{result['basis']} basis; {_layout_words(result['layout'])}",
              f"{'ring (integer |k|)':<22}{'vectors':>8}{'radial mean':>13}{'white':>9}{'(sd)':>9}"
              f"{'anisotropy dB':>15}{'white dB':>10}"]
@@ -302,7 +308,8 @@ def _sphere(args) -> int:
     result = {
         "domain": "sphere", "N": n_samples, "K": len(files), "basis": "real spherical harmonics, E Y^2 = 1",
         "lmax": args.lmax, "files": [{"path": f.path, "format": f.format} for f in files],
-        "degrees": [{"l": r.l, "modes": r.modes, "radial_mean": r.radial_mean, "anisotropy_db": _number(r.anisotropy_db),
+        "degrees": [{"l": r.l, "modes": r.modes, "radial_mean": r.radial_mean,
+                     "anisotropy_db": _number(r.anisotropy_db),
                      "ring_variance": r.ring_variance, "white_radial_mean": r.white_radial_mean,
                      "white_radial_mean_sd": r.white_radial_mean_sd, "white_anisotropy_db": r.white_anisotropy_db,
                      "white_ring_variance": r.white_ring_variance} for r in rows],
@@ -310,8 +317,9 @@ def _sphere(args) -> int:
     if args.plot:
         from numeric.ring_plots import sphere_rings_figure
 
-        _save([("", sphere_rings_figure(rows, n_samples, len(files)))], _figure_paths(args.plot))
-    lines = [f"K = {len(files)} point sets of N = {n_samples} ({_formats(result['files'])}) on the sphere; "
+        _save([("", sphere_rings_figure(rows, n_samples, len(files), args.band_sets))], _figure_paths(args.plot))
+    sets = f"point set{'s' if len(files) != 1 else ''}"
+    lines = [f"K = {len(files)} {sets} of N = {n_samples} ({_formats(result['files'])}) on the sphere; "
              f"per degree l, the 2l+1 real harmonics",
              f"{'l':>3}{'modes':>7}{'radial mean':>13}{'white':>9}{'(sd)':>9}{'anisotropy dB':>15}{'white dB':>10}"]
     for d in result["degrees"]:
