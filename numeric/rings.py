@@ -77,7 +77,8 @@ class RingLayout:
 
     def as_json(self) -> dict:
         return {"name": self.name, "start": float(self.start), "width": float(self.width),
-                "width_exact": str(self.width), "count": self.count, "k0_included": self.include_dc}
+                "width_exact": str(self.width), "count": self.count, "outer": float(self.outer),
+                "k0_included": self.include_dc}
 
     def ring_index(self, k2: np.ndarray) -> np.ndarray:
         """The ring of each integer |k|^2, or -1; exact (integer comparisons), not rounded at the edges."""
