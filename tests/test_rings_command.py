@@ -92,6 +92,8 @@ def test_psa_rings_match_a_direct_sum(tmp_path, capsys, n, width):
         white_mean, white_db = white_reference(size, i == 0, n, 3)
         assert ring["white_radial_mean"] == pytest.approx(white_mean, rel=1e-12)
         assert ring["white_anisotropy_db"] == pytest.approx(white_db, abs=1e-10)
+        nonzero = size - (i == 0)  # Var of the ring mean: each value is perfectly correlated with its -k twin
+        assert ring["white_radial_mean_sd"] == pytest.approx(math.sqrt(2 * nonzero * (1 - 1 / n) / 3) / size, rel=1e-12)
         assert ring["psa_low"] == pytest.approx(ring["r_low"] * 2 / math.sqrt(n))
     assert result["rings"][0]["radial_mean"] > 0.5 * n / result["rings"][0]["vectors"]  # ring 0 holds P(0) = N
 
