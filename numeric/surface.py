@@ -1,0 +1,190 @@
+"""White noise on a triangle mesh: the exact reference per mode and per band, and measurements.
+
+For the P1 eigenbasis of ``numeric.mesh`` (E f_i = 0, E f_i f_j = delta_ij exactly under
+the area-uniform measure), the general theorem gives E[P_i] = 1, Var P_i =
+2 - (3 - kappa_i)/N and Cov(P_i, P_j) from c_ij = E f_i^2 f_j^2.  f_i^2 f_j^2 is a
+polynomial of degree 4 in each triangle's barycentric coordinates, so its mean is
+exact from the closed form  int lambda1^a lambda2^b lambda3^c dA = 2 A a! b! c! / (a+b+c+2)!.
+Written for all pairs at once: on a triangle f_i^2 is a quadratic form with
+coefficients q_i in the six degree-2 monomials, and int f_i^2 f_j^2 dA = q_i^T G q_j
+with G the monomials' Gram matrix (from the closed form); with G = R^T R, the matrix
+of all c_ij is one product U^T U of the stacked, area-weighted R q_i.
+
+A band is the modes with band_low <= sqrt(lambda) < band_low + width (the analogue of
+a ring |k|); its radial mean is the mean of the K-averaged P_i over the band, its
+anisotropy the unbiased variance over the band / radial mean^2, and the exact
+expectation of that variance counts every covariance (``rings.expected_unbiased_variance``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+from itertools import combinations_with_replacement
+
+import numpy as np
+import sympy as sp
+
+from derivations import N as N_symbol
+from derivations.errors import InvalidArgument
+from derivations.general import cross, general_covariance, general_mean_power, general_variance, kappa, rho
+
+from .mesh import Eigenbasis, area_uniform, interpolate
+from .rings import Ring, expected_unbiased_variance
+from .streams import stream
+
+STREAM_TAG = 12  # spawn keys (12, 0, N, K) generated point sets; (12, 1, N, block) the Monte Carlo check
+QUADRATIC = tuple(combinations_with_replacement(range(3), 2))  # lambda_a lambda_b, a <= b: six monomials
+
+
+def monomial_mean(exponents: tuple[int, int, int]) -> float:
+    """(1/A) int lambda1^a lambda2^b lambda3^c dA over a triangle: 2 a! b! c! / (a+b+c+2)!."""
+    a, b, c = exponents
+    return 2.0 * math.factorial(a) * math.factorial(b) * math.factorial(c) / math.factorial(a + b + c + 2)
+
+
+def _exponents(*indices: int) -> tuple[int, int, int]:
+    return tuple(indices.count(k) for k in range(3))
+
+
+@cache
+def quadratic_gram() -> np.ndarray:
+    """(1/A) int m_p m_q dA for the six degree-2 barycentric monomials m_p."""
+    return np.array([[monomial_mean(_exponents(*p, *q)) for q in QUADRATIC] for p in QUADRATIC])
+
+
+def _square_coefficients(corner_values: np.ndarray) -> np.ndarray:
+    """f^2 = sum_{a<=b} q_ab lambda_a lambda_b for f = sum_a v_a lambda_a: q_aa = v_a^2, q_ab = 2 v_a v_b."""
+    return np.stack([(1.0 if a == b else 2.0) * corner_values[:, a] * corner_values[:, b] for a, b in QUADRATIC],
+                    axis=1)
+
+
+def fourth_moments(basis: Eigenbasis, modes: np.ndarray | None = None) -> np.ndarray:
+    """c_ij = E f_i^2 f_j^2 (kappa_i on the diagonal) under the area-uniform measure, exactly.
+
+    ``modes`` picks columns (default all); memory is 6 x triangles x modes floats.
+    """
+    values = basis.values if modes is None else basis.values[:, modes]
+    mesh = basis.mesh
+    root = np.linalg.cholesky(quadratic_gram()).T  # G = R^T R
+    weights = np.sqrt(mesh.areas / mesh.area)
+    corners = values[mesh.faces]  # (triangles, 3, modes)
+    q = _square_coefficients(corners)  # (triangles, 6, modes)
+    u = np.einsum("pq,tqm->tpm", root, q) * weights[:, None, None]
+    u = u.reshape(-1, values.shape[1])
+    return u.T @ u
+
+
+def kappas(basis: Eigenbasis) -> np.ndarray:
+    return np.diag(fourth_moments(basis)).copy()
+
+
+def check_band_width(width: object) -> float:
+    if isinstance(width, bool) or not isinstance(width, (int, float)) or not (0 < width < math.inf):
+        raise InvalidArgument(f"band width={width!r} must be a finite number > 0 (in units of sqrt(lambda))")
+    return float(width)
+
+
+def default_band_width(area: float) -> float:
+    """One degree of the sphere with the same area: sqrt(4 pi / area) (1 on the unit sphere)."""
+    return math.sqrt(4 * math.pi / area)
+
+
+@dataclass(frozen=True)
+class Band:
+    low: float
+    width: float
+    modes: np.ndarray  # indices into the eigenbasis
+
+    @property
+    def label(self) -> str:
+        return f"{self.low:.4g} <= sqrt(lambda) < {self.low + self.width:.4g}"
+
+
+def bands(basis: Eigenbasis, width: float) -> list[Band]:
+    """Non-empty bands floor(sqrt(lambda) / width) = b, in increasing frequency."""
+    width = check_band_width(width)
+    index = np.floor(basis.frequencies / width).astype(np.int64)
+    return [Band(float(b * width), width, np.flatnonzero(index == b)) for b in np.unique(index)]
+
+
+@cache
+def _closed_forms():
+    """E[P], Var P(kappa, N), Cov(c, N) at rho = 0, from the general theorem, as numpy functions."""
+    return (float(general_mean_power("real")),
+            sp.lambdify((kappa, N_symbol), general_variance("real"), "numpy"),
+            sp.lambdify((cross, N_symbol), general_covariance().subs(rho, 0), "numpy"))
+
+
+def periodogram_covariance(moments: np.ndarray, n_samples: int) -> np.ndarray:
+    """Cov(P_i, P_j) of one point set of N white-noise points, from c_ij (kappa_i on the diagonal)."""
+    _, variance, covariance = _closed_forms()
+    cov = np.asarray(covariance(moments, n_samples), dtype=np.float64) * np.ones_like(moments)
+    np.fill_diagonal(cov, variance(np.diag(moments), n_samples))
+    return cov
+
+
+@dataclass(frozen=True)
+class BandReference:
+    """What white noise of N points, K sets, gives in a band, exactly."""
+
+    band: Band
+    mean: float
+    mean_sd: float  # standard deviation of the radial mean
+    variance: float  # E of the unbiased variance over the band
+
+    @property
+    def anisotropy_db(self) -> float:
+        return 10 * math.log10(self.variance / self.mean**2) if self.variance > 0 else -math.inf
+
+
+def reference(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int) -> list[BandReference]:
+    moments = fourth_moments(basis)
+    out = []
+    for band in band_list:
+        cov = periodogram_covariance(moments[np.ix_(band.modes, band.modes)], n_samples) / runs_k
+        size = len(band.modes)
+        variance = expected_unbiased_variance(cov) if size > 1 else math.nan
+        out.append(BandReference(band, _closed_forms()[0], math.sqrt(cov.sum()) / size, variance))
+    return out
+
+
+def periodograms(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarray) -> np.ndarray:
+    """P_i = (sum_j f_i(x_j))^2 / N of each set: triangles (sets, N), barycentric (sets, N, 3) -> (sets, modes)."""
+    sets, n_samples = triangles.shape
+    values = interpolate(basis, triangles.ravel(), barycentric.reshape(-1, 3))
+    return values.reshape(sets, n_samples, -1).sum(axis=1) ** 2 / n_samples
+
+
+def _band_statistics(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(radial mean, unbiased variance over the band) of K-averaged values, per leading index."""
+    return p.mean(axis=-1), p.var(axis=-1, ddof=1) if p.shape[-1] > 1 else np.full(p.shape[:-1], np.nan)
+
+
+def measure_bands(p: np.ndarray, n_samples: int, band_list: list[Band], references: list[BandReference]) -> list[Ring]:
+    """Radial mean and band variance of the K-averaged periodograms p (K, modes), jackknife SEs over K.
+
+    The jackknife (leave one set out) is a standard error for smooth functions of the
+    K sets' mean, which the band variance of the average is; with K = 1 there is none.
+    """
+    runs_k = p.shape[0]
+    averaged = p.mean(axis=0)
+    leave_one_out = (p.sum(axis=0)[None, :] - p) / (runs_k - 1) if runs_k > 1 else None
+    rings = []
+    for band, ref in zip(band_list, references):
+        mean, variance = _band_statistics(averaged[band.modes])
+        se = (math.nan, math.nan)
+        if leave_one_out is not None:
+            stats = _band_statistics(leave_one_out[:, band.modes])
+            se = tuple(float(np.sqrt((runs_k - 1) / runs_k * ((s - s.mean()) ** 2).sum())) for s in stats)
+        rings.append(Ring(band.label, len(band.modes), n_samples, runs_k, 1, float(mean), se[0],
+                          float(variance), se[1], ref.variance))
+    return rings
+
+
+def white_noise_sets(basis: Eigenbasis, seed: int, n_samples: int, runs_k: int):
+    """K sets of N area-uniform points on the mesh as (triangles (K, N), barycentric (K, N, 3))."""
+    triangles, barycentric = area_uniform(basis.mesh, stream(seed, STREAM_TAG, 0, n_samples, runs_k),
+                                          runs_k * n_samples)
+    return triangles.reshape(runs_k, n_samples), barycentric.reshape(runs_k, n_samples, 3)
