@@ -60,20 +60,23 @@ def _square_coefficients(corner_values: np.ndarray) -> np.ndarray:
                     axis=1)
 
 
-def fourth_moments(basis: Eigenbasis, modes: np.ndarray | None = None) -> np.ndarray:
+def fourth_moments(basis: Eigenbasis, modes: np.ndarray | None = None, chunk: int = 4096) -> np.ndarray:
     """c_ij = E f_i^2 f_j^2 (kappa_i on the diagonal) under the area-uniform measure, exactly.
 
-    ``modes`` picks columns (default all); memory is 6 x triangles x modes floats.
+    ``modes`` picks columns (default all); triangles go in chunks so that memory stays
+    at about 6 x chunk x modes floats whatever the mesh.
     """
     values = basis.values if modes is None else basis.values[:, modes]
     mesh = basis.mesh
     root = np.linalg.cholesky(quadratic_gram()).T  # G = R^T R
     weights = np.sqrt(mesh.areas / mesh.area)
-    corners = values[mesh.faces]  # (triangles, 3, modes)
-    q = _square_coefficients(corners)  # (triangles, 6, modes)
-    u = np.einsum("pq,tqm->tpm", root, q) * weights[:, None, None]
-    u = u.reshape(-1, values.shape[1])
-    return u.T @ u
+    total = np.zeros((values.shape[1], values.shape[1]))
+    for start in range(0, len(mesh.faces), chunk):
+        part = slice(start, start + chunk)
+        q = _square_coefficients(values[mesh.faces[part]])  # (triangles, 6, modes)
+        u = (np.einsum("pq,tqm->tpm", root, q) * weights[part, None, None]).reshape(-1, values.shape[1])
+        total += u.T @ u
+    return total
 
 
 def kappas(basis: Eigenbasis) -> np.ndarray:
@@ -157,30 +160,41 @@ def periodograms(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarr
     return values.reshape(sets, n_samples, -1).sum(axis=1) ** 2 / n_samples
 
 
-def _band_statistics(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(radial mean, unbiased variance over the band) of K-averaged values, per leading index."""
-    return p.mean(axis=-1), p.var(axis=-1, ddof=1) if p.shape[-1] > 1 else np.full(p.shape[:-1], np.nan)
+def _band_statistics(p: np.ndarray) -> np.ndarray:
+    """(radial mean, unbiased variance over the band, anisotropy in dB) along the last axis."""
+    mean = p.mean(axis=-1)
+    variance = p.var(axis=-1, ddof=1) if p.shape[-1] > 1 else np.full(p.shape[:-1], np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.stack([mean, variance, 10 * np.log10(variance / mean**2)])
 
 
-def measure_bands(p: np.ndarray, n_samples: int, band_list: list[Band], references: list[BandReference]) -> list[Ring]:
+@dataclass(frozen=True)
+class BandMeasurement:
+    ring: Ring
+    anisotropy_db_se: float
+    reference: BandReference
+
+
+def measure_bands(p: np.ndarray, n_samples: int, band_list: list[Band],
+                  references: list[BandReference]) -> list[BandMeasurement]:
     """Radial mean and band variance of the K-averaged periodograms p (K, modes), jackknife SEs over K.
 
     The jackknife (leave one set out) is a standard error for smooth functions of the
-    K sets' mean, which the band variance of the average is; with K = 1 there is none.
+    K sets' mean, which the band statistics of the average are; with K = 1 there is none.
     """
     runs_k = p.shape[0]
-    averaged = p.mean(axis=0)
     leave_one_out = (p.sum(axis=0)[None, :] - p) / (runs_k - 1) if runs_k > 1 else None
-    rings = []
+    out = []
     for band, ref in zip(band_list, references):
-        mean, variance = _band_statistics(averaged[band.modes])
-        se = (math.nan, math.nan)
+        stats = _band_statistics(p.mean(axis=0)[band.modes])
+        se = np.full(3, np.nan)
         if leave_one_out is not None:
-            stats = _band_statistics(leave_one_out[:, band.modes])
-            se = tuple(float(np.sqrt((runs_k - 1) / runs_k * ((s - s.mean()) ** 2).sum())) for s in stats)
-        rings.append(Ring(band.label, len(band.modes), n_samples, runs_k, 1, float(mean), se[0],
-                          float(variance), se[1], ref.variance))
-    return rings
+            jack = _band_statistics(leave_one_out[:, band.modes])
+            se = np.sqrt((runs_k - 1) / runs_k * ((jack - jack.mean(axis=1, keepdims=True)) ** 2).sum(axis=1))
+        ring = Ring(band.label, len(band.modes), n_samples, runs_k, 1, float(stats[0]), float(se[0]),
+                    float(stats[1]), float(se[1]), ref.variance)
+        out.append(BandMeasurement(ring, float(se[2]), ref))
+    return out
 
 
 def white_noise_sets(basis: Eigenbasis, seed: int, n_samples: int, runs_k: int):

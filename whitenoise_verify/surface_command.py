@@ -1,0 +1,235 @@
+"""``surface-rings``: radial mean and anisotropy per frequency band of point sets on a triangle mesh.
+
+The spectrum is taken in the mesh's Laplace-Beltrami eigenbasis (``numeric.mesh``) and
+each band's values sit beside the exact expectation of white noise with the same N
+and K (``numeric.surface``).  ``--generate`` writes area-uniform white noise instead.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+from derivations.errors import InvalidArgument
+
+DEFAULT_MODES = 48  # degrees 1..6 on a sphere
+DEFAULT_TOLERANCE = 1e-3
+
+
+def _argument(name: str, convert, kind: str, check):
+    """An argparse type: convert the text, then apply the check (its InvalidArgument becomes the message)."""
+    import argparse
+
+    def parse(text: str):
+        try:
+            return check(convert(text))
+        except InvalidArgument as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
+
+    return parse
+
+
+def _at_least_one(name: str):
+    def check(value: int) -> int:
+        if not value >= 1:
+            raise InvalidArgument(f"{name}={value} must be an integer >= 1")
+        return value
+
+    return check
+
+
+def _check_seed(value: int) -> int:
+    from numeric.validation import check_seed
+
+    return check_seed(value)
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("surface-rings", help="radial mean and anisotropy per band of point sets on a mesh")
+    p.add_argument("mesh", metavar="MESH", help="triangle mesh: .obj, .ply, .off or .stl")
+    p.add_argument("files", metavar="FILE", nargs="*", help="point files ('x y z' lines, CSV or .npy); averaged (K)")
+    p.add_argument("--modes", type=_argument("modes", int, "an integer", _at_least_one("modes")), default=DEFAULT_MODES,
+                   help=f"non-constant eigenfunctions (default {DEFAULT_MODES})")
+    p.add_argument("--band-width", type=_argument("band width", float, "a number", _positive("band width")),
+                   help="band width in sqrt(lambda) (default sqrt(4 pi / area): one degree of a sphere of that area)")
+    p.add_argument("--tolerance", type=_argument("tolerance", float, "a number", _positive("tolerance")),
+                   default=DEFAULT_TOLERANCE,
+                   help=f"largest distance of a point from the mesh, as a fraction of its bounding-box diagonal "
+                        f"(default {DEFAULT_TOLERANCE:g})")
+    p.add_argument("--json", action="store_true", help="print the bands as JSON")
+    p.add_argument("--plot", metavar="OUT", help="also draw the bands to OUT.png and OUT.pdf")
+    p.add_argument("--generate", metavar="DIR", help="instead, write area-uniform white-noise point sets to DIR")
+    p.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")), default=256,
+                   help="points per generated set (default 256)")
+    p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
+                   help="generated sets (default 10)")
+    p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+
+
+def _positive(name: str):
+    def check(value: float) -> float:
+        if not (0 < value < math.inf):
+            raise InvalidArgument(f"{name}={value} must be a finite number > 0")
+        return value
+
+    return check
+
+
+def _eigenbasis(mesh, modes: int):
+    from tqdm import tqdm
+
+    from numeric.mesh import check_modes, eigenbasis
+
+    check_modes(modes, mesh)
+    with tqdm(desc="eigen-solve", unit="solve", file=sys.stderr, delay=1.0, disable=None) as bar:
+        return eigenbasis(mesh, modes, progress=lambda done: bar.update(1))
+
+
+def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> int:
+    from numeric.mesh import positions
+    from numeric.surface import white_noise_sets
+    from whitenoise_io import output_directory
+
+    from .surface_files import write_points
+
+    out = output_directory(directory)
+    triangles, barycentric = white_noise_sets(basis, seed, n_samples, sets)
+    for i in range(sets):
+        write_points(out / f"points-{i:03d}.txt", positions(basis.mesh, triangles[i], barycentric[i]))
+    print(f"wrote {sets} area-uniform white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
+    return 0
+
+
+def _located(mesh, files: list[str], tolerance: float):
+    """(triangles (K, N), barycentric (K, N, 3)) of the files' points, each checked to lie on the mesh."""
+    import numpy as np
+
+    from tqdm import tqdm
+
+    from numeric.mesh import locate
+
+    from .surface_files import point_lines, read_points
+
+    triangles, barycentric, sizes = [], [], []
+    for path in tqdm(files, desc="point files", unit="file", file=sys.stderr, delay=1.0, disable=None):
+        points = read_points(path)
+        tri, bary, distance = locate(mesh, points)
+        far = ~(distance <= tolerance * mesh.size)
+        if far.any():
+            k = int(np.flatnonzero(far)[0])
+            where = "row" if path.lower().endswith(".npy") else "line"
+            raise InvalidArgument(f"{path}:{where} {point_lines(path, points)[k]}: point {points[k].tolist()} is "
+                                  f"{distance[k]:.3g} from the mesh, more than --tolerance {tolerance:g} x the "
+                                  f"mesh size {mesh.size:.4g}")
+        triangles.append(tri)
+        barycentric.append(bary)
+        sizes.append(len(points))
+    if len(set(sizes)) != 1:
+        raise InvalidArgument(f"point sets of different sizes {sorted(set(sizes))}: the K averaged sets must have one N")
+    return np.stack(triangles), np.stack(barycentric)
+
+
+def _table(mesh_name, basis, measured, n_samples: int, runs_k: int) -> str:
+    lines = [f"mesh {mesh_name}: {len(basis.mesh.vertices)} vertices, {len(basis.mesh.faces)} triangles, "
+             f"area {basis.mesh.area:.6g}; {len(basis.eigenvalues)} modes, sqrt(lambda) "
+             f"{basis.frequencies[0]:.4g} .. {basis.frequencies[-1]:.4g}",
+             f"{runs_k} point sets of N = {n_samples}; per band: measured (jackknife SE over the K sets) and "
+             f"exact white noise of the same N and K (its SD for the radial mean)",
+             f"  {'band':<34} {'modes':>5}  {'radial mean':>17} {'white':>16}  {'anisotropy dB':>18} {'white':>9}"]
+    for m in measured:
+        r, ref = m.ring, m.reference
+        lines.append(f"  {r.label:<34} {r.size:>5}  {r.mean:8.4f} ({r.mean_se:6.4f}) {ref.mean:7.4f} ({ref.mean_sd:6.4f})"
+                     f"  {r.anisotropy_db:8.3f} ({m.anisotropy_db_se:6.3f}) {ref.anisotropy_db:9.3f}")
+    return "\n".join(lines)
+
+
+def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int) -> dict:
+    import numpy as np
+
+    from numeric.surface import fourth_moments
+
+    moments = fourth_moments(basis)
+    finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
+    bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
+                  eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
+                  kappa=np.diag(moments)[m.reference.band.modes].tolist(),
+                  radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
+                  white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
+                  band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.variance),
+                  anisotropy_db=finite(m.ring.anisotropy_db), anisotropy_db_se=finite(m.anisotropy_db_se),
+                  white_anisotropy_db=finite(m.reference.anisotropy_db)) for m in measured]
+    return dict(mesh=mesh_name, vertices=len(basis.mesh.vertices), triangles=len(basis.mesh.faces),
+                area=basis.mesh.area, modes=len(basis.eigenvalues), band_width=width, N=n_samples, K=runs_k,
+                files=list(files), bands=bands)
+
+
+def figure(measured, title: str):
+    import numpy as np
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    centre = np.array([m.reference.band.low + m.reference.band.width / 2 for m in measured])
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    sd = np.array([m.reference.mean_sd for m in measured])
+    top.fill_between(centre, 1 - sd, 1 + sd, color="0.85", step="mid", label="white noise: 1 +- SD")
+    top.axhline(1.0, color="k", lw=1)
+    top.errorbar(centre, [m.ring.mean for m in measured], yerr=[m.ring.mean_se for m in measured], fmt="o",
+                 ms=4, color="tab:blue", label="measured +- jackknife SE")
+    top.set_ylabel("radial mean")
+    top.legend(loc="upper right", fontsize=8)
+    bottom.plot(centre, [m.reference.anisotropy_db for m in measured], "s-", color="k", ms=4, lw=1,
+                label="white noise, exact")
+    bottom.errorbar(centre, [m.ring.anisotropy_db for m in measured], yerr=[m.anisotropy_db_se for m in measured],
+                    fmt="o", ms=4, color="tab:red", label="measured +- jackknife SE")
+    bottom.set_ylabel("anisotropy (dB)")
+    bottom.set_xlabel("band centre, sqrt(lambda)")
+    bottom.legend(loc="upper right", fontsize=8)
+    top.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def _plot(measured, out: str, title: str) -> None:
+    from whitenoise_io import output_directory, save_figure_atomic
+
+    target = Path(out)
+    output_directory(str(target.parent) if str(target.parent) else ".")
+    fig = figure(measured, title)
+    for suffix in (".png", ".pdf"):
+        print(f"wrote {save_figure_atomic(fig, target.with_name(target.name + suffix))}", file=sys.stderr)
+
+
+def run(args) -> int:
+    from numeric.surface import bands, check_band_width, default_band_width, measure_bands, periodograms, reference
+
+    from .surface_files import read_mesh, require_surface_libraries
+
+    require_surface_libraries()
+    if not args.files and args.generate is None:
+        raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR")
+    if args.files and args.generate is not None:
+        raise InvalidArgument("surface-rings --generate writes point sets: give no point files with it")
+    mesh = read_mesh(args.mesh)
+    width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
+    basis = _eigenbasis(mesh, args.modes)
+    if args.generate is not None:
+        return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
+    triangles, barycentric = _located(mesh, args.files, args.tolerance)
+    runs_k, n_samples = triangles.shape
+    band_list = bands(basis, width)
+    measured = measure_bands(periodograms(basis, triangles, barycentric), n_samples, band_list,
+                             reference(basis, band_list, n_samples, runs_k))
+    if args.json:
+        print(json.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k), indent=1))
+    else:
+        print(_table(args.mesh, basis, measured, n_samples, runs_k))
+    if args.plot:
+        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}")
+    return 0
