@@ -1,0 +1,213 @@
+"""Surfaces: the mesh eigenbasis, its exact fourth moments, convergence to the sphere and the square, Monte Carlo."""
+
+import itertools
+import math
+
+import igl
+import numpy as np
+import pytest
+import sympy as sp
+import trimesh
+
+from derivations.sphere import cross_fourth_moment, kappa_lm
+from numeric.mesh import area_uniform, check_mesh, eigenbasis, interpolate, locate, operators, positions
+from numeric.sphere import expected_ring_variance
+from numeric.streams import stream
+from numeric.surface import (
+    bands, fourth_moments, kappas, monomial_mean, periodograms, quadratic_gram, reference, white_noise_sets,
+)
+from numeric.surface_checks import decide, mode_checks
+
+
+def icosphere(subdivisions: int):
+    m = trimesh.creation.icosphere(subdivisions=subdivisions)
+    return check_mesh(m.vertices, m.faces)
+
+
+def bumpy_sphere(seed: int = 0):
+    """An icosphere with radii perturbed by 15%: no symmetry, kappas unlike the sphere's."""
+    m = trimesh.creation.icosphere(subdivisions=2)
+    radii = 1 + 0.15 * stream(seed, 99).standard_normal(len(m.vertices)).clip(-2, 2)
+    return check_mesh(m.vertices * radii[:, None], m.faces)
+
+
+def unit_square(n: int):
+    """The unit square cut into n x n cells, each split along its main diagonal."""
+    x, y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1), indexing="ij")
+    vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    a = (i * (n + 1) + j).ravel()
+    b, c, d = a + (n + 1), a + (n + 1) + 1, a + 1
+    return check_mesh(vertices, np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)]))
+
+
+@pytest.fixture(scope="module")
+def sphere_bases():
+    return {s: eigenbasis(icosphere(s), 8) for s in (2, 3, 4)}
+
+
+# --- exact quadrature ------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("exponents", [e for e in itertools.product(range(5), repeat=3) if sum(e) <= 4])
+def test_monomial_mean_is_the_integral_over_the_reference_triangle(exponents):
+    """Independent route: SymPy integrates over (0,0), (1,0), (0,1) (area 1/2), lambda1 = 1 - x - y."""
+    x, y = sp.symbols("x y")
+    a, b, c = exponents
+    integral = sp.integrate(sp.integrate((1 - x - y) ** a * x**b * y**c, (y, 0, 1 - x)), (x, 0, 1))
+    assert monomial_mean(exponents) == pytest.approx(float(2 * integral), rel=1e-15)
+
+
+# Radon's 7-point rule, exact to degree 5 (an independent, typed reference): weights on the area.
+_S = math.sqrt(15)
+_A, _B, _C, _D = (6 - _S) / 21, (9 + 2 * _S) / 21, (6 + _S) / 21, (9 - 2 * _S) / 21
+RULE_POINTS = np.array([[1 / 3] * 3, [_A, _A, _B], [_A, _B, _A], [_B, _A, _A], [_C, _C, _D], [_C, _D, _C],
+                        [_D, _C, _C]])
+RULE_WEIGHTS = np.array([9 / 40] + [(155 - _S) / 1200] * 3 + [(155 + _S) / 1200] * 3)
+
+
+def test_the_reference_rule_agrees_with_the_closed_form():
+    for exponents in itertools.product(range(5), repeat=3):
+        if sum(exponents) <= 4:
+            rule = (RULE_WEIGHTS * np.prod(RULE_POINTS ** np.array(exponents), axis=1)).sum()
+            assert rule == pytest.approx(monomial_mean(exponents), rel=1e-13)
+
+
+def test_quadratic_gram_is_positive_definite():
+    assert np.linalg.eigvalsh(quadratic_gram()).min() > 0
+
+
+def test_fourth_moments_match_a_slow_per_triangle_quadrature():
+    """The one-GEMM route against a loop over triangles with the 7-point rule (the slow twin)."""
+    basis = eigenbasis(bumpy_sphere(), 6)
+    mesh, slow = basis.mesh, np.zeros((6, 6))
+    for t, face in enumerate(mesh.faces):
+        at_points = RULE_POINTS @ basis.values[face]  # (7, modes)
+        squared = at_points**2
+        slow += mesh.areas[t] / mesh.area * (squared.T * RULE_WEIGHTS) @ squared
+    np.testing.assert_allclose(fourth_moments(basis), slow, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(fourth_moments(basis, chunk=7), slow, rtol=1e-12, atol=1e-14)
+
+
+def test_the_basis_is_orthonormal_with_zero_mean_under_the_area_measure():
+    basis = eigenbasis(bumpy_sphere(), 10)
+    np.testing.assert_allclose(basis.gram(), np.eye(10), atol=1e-12)
+    _, mass = operators(basis.mesh)
+    np.testing.assert_allclose(np.asarray(mass.sum(axis=0)).ravel() @ basis.values / basis.mesh.area, 0, atol=1e-12)
+
+
+def test_a_lumped_mass_would_not_be_orthonormal_under_the_area_measure():
+    """Why the consistent mass: the Voronoi-lumped eigenvectors miss E f_i f_j = delta by far more than rounding."""
+    import scipy.linalg
+
+    mesh = bumpy_sphere()
+    stiffness, mass = operators(mesh)
+    lumped = igl.massmatrix(mesh.vertices, mesh.faces, igl.MASSMATRIX_TYPE_VORONOI)
+    _, vectors = scipy.linalg.eigh(stiffness.toarray(), lumped.toarray() / mesh.area)
+    gram = vectors[:, 1:7].T @ (mass @ vectors[:, 1:7]) / mesh.area
+    assert np.abs(gram - np.eye(6)).max() > 1e-3
+
+
+# --- the sphere and the square ---------------------------------------------------------------------------
+
+def test_icosphere_eigenvalues_approach_l_l_plus_1_with_multiplicities_3_and_5(sphere_bases):
+    errors = []
+    for s, basis in sphere_bases.items():
+        w = basis.eigenvalues
+        assert np.ptp(w[:3]) < 1e-8 * w[0] and np.ptp(w[3:8]) < 1e-8 * w[3]  # degenerate by symmetry
+        errors.append(max(abs(w[0] - 2) / 2, abs(w[3] - 6) / 6))
+    # second order in the edge length, which halves per subdivision: the error falls about 4-fold
+    assert errors[0] > 3 * errors[1] > 9 * errors[2] and errors[2] < 5e-3
+
+
+def test_icosphere_kappas_approach_9_5_and_15_7(sphere_bases):
+    """kappa of every unit function of degree 1 or 2 on S^2 is the same (so any rotation eigsh returns will do);
+    the rotation-invariant sum_ij E f_i^2 f_j^2 over the eigenspace is compared too."""
+    errors = []
+    for s, basis in sphere_bases.items():
+        c = fourth_moments(basis)
+        k = np.diag(c)
+        sphere = {l: [kappa_lm(l, m) for m in range(-l, l + 1)] for l in (1, 2)}
+        invariant = {l: sum(cross_fourth_moment(l, a, b) for a in range(-l, l + 1) for b in range(-l, l + 1))
+                     for l in (1, 2)}
+        errors.append(max(np.abs(k[:3] - 1.8).max(), np.abs(k[3:8] - 15 / 7).max(),
+                          abs(k[:3].mean() - float(sum(sphere[1]) / 3)), abs(k[3:8].mean() - float(sum(sphere[2]) / 5)),
+                          abs(c[:3, :3].sum() - float(invariant[1])) / 9, abs(c[3:8, 3:8].sum() - float(invariant[2])) / 25))
+    assert errors[0] > 3 * errors[1] > 9 * errors[2] and errors[2] < 5e-5
+
+
+def test_icosphere_band_variance_approaches_the_spheres_degree_ring(sphere_bases):
+    """The surface reference against numeric.sphere's route for degrees 1 and 2 (invariant there)."""
+    basis = sphere_bases[4]
+    band_list = bands(basis, 1.0)
+    assert [len(b.modes) for b in band_list] == [3, 5]
+    for l, ref in zip((1, 2), reference(basis, band_list, 16, 10)):
+        assert ref.mean == 1.0
+        assert ref.variance == pytest.approx(expected_ring_variance(l, 16, 10), rel=1e-4)
+
+
+def test_flat_square_modes_are_the_neumann_cosines():
+    exact = np.pi**2 * np.array(sorted(a * a + b * b for a in range(4) for b in range(4))[1:9])
+    errors = []
+    for n in (12, 24):
+        basis = eigenbasis(unit_square(n), 8)
+        errors.append(np.abs(basis.eigenvalues / exact - 1).max())
+        k = kappas(basis)
+        # the (1, 1) mode 2 cos(pi x) cos(pi y) is the only one of eigenvalue 2 pi^2: kappa = (3/2)^2
+        assert k[2] == pytest.approx(9 / 4, rel=1e-3)
+    assert errors[0] > errors[1] and errors[1] < 0.03
+
+
+# --- points ----------------------------------------------------------------------------------------------
+
+def test_located_points_are_where_they_were_drawn():
+    mesh = bumpy_sphere()
+    triangles, barycentric = area_uniform(mesh, stream(0, 98), 200)
+    found, bary, distance = locate(mesh, positions(mesh, triangles, barycentric))
+    assert distance.max() < 1e-12
+    np.testing.assert_allclose(positions(mesh, found, bary), positions(mesh, triangles, barycentric), atol=1e-12)
+
+
+def test_locate_finds_the_nearest_triangle_like_brute_force():
+    """Slow twin: trimesh's closest point on every triangle, the minimum taken by hand."""
+    mesh = bumpy_sphere()
+    points = stream(1, 98).standard_normal((30, 3)) * 1.2
+    _, _, distance = locate(mesh, points)
+    corners = mesh.vertices[mesh.faces]
+    for p, d in zip(points, distance):
+        closest = trimesh.triangles.closest_point(corners, np.repeat(p[None], len(corners), axis=0))
+        assert d == pytest.approx(np.linalg.norm(closest - p, axis=1).min(), rel=1e-9, abs=1e-12)
+
+
+def test_periodograms_match_an_explicit_sum():
+    basis = eigenbasis(bumpy_sphere(), 5)
+    triangles, barycentric = white_noise_sets(basis, 3, 7, 2)
+    fast = periodograms(basis, triangles, barycentric)
+    for k in range(2):
+        for i in range(5):
+            total = sum(sum(barycentric[k, j, a] * basis.values[basis.mesh.faces[triangles[k, j], a], i]
+                            for a in range(3)) for j in range(7))
+            assert fast[k, i] == pytest.approx(total**2 / 7, rel=1e-12)
+    np.testing.assert_allclose(interpolate(basis, triangles[0], barycentric[0]).shape, (7, 5))
+
+
+def test_bands_partition_the_modes_by_frequency():
+    basis = eigenbasis(bumpy_sphere(), 20)
+    band_list = bands(basis, 0.7)
+    assert sorted(np.concatenate([b.modes for b in band_list])) == list(range(20))
+    for b in band_list:
+        assert ((basis.frequencies[b.modes] >= b.low) & (basis.frequencies[b.modes] < b.low + b.width)).all()
+
+
+# --- Monte Carlo -----------------------------------------------------------------------------------------
+
+def test_monte_carlo_matches_the_discrete_modes_and_rejects_kappa_3():
+    """E[P] = 1 and Var P = 2 - (3 - kappa_i)/N on a mesh without symmetry, Holm at FWER 1e-6."""
+    basis = eigenbasis(bumpy_sphere(), 6)
+    assert np.abs(kappas(basis) - 1.8).max() > 0.05  # not the sphere's values: the discrete kappas are tested
+    checks = mode_checks(basis, 2, 20000, seed=0) + mode_checks(basis, 16, 20000, seed=0, control_kappa=None)
+    decided, z_crit = decide(checks)
+    assert z_crit > 5
+    controls = [c for c in decided if c.expect == "fails"]
+    assert len(controls) == 1 and controls[0].rejected
+    assert all(not c.rejected for c in decided if c.expect == "holds")
+    assert len(decided) == 6 * 4 + 1
