@@ -7,6 +7,8 @@ silently repaired; ``numeric.mesh.check_mesh`` then names the first problem.
 
 from __future__ import annotations
 
+import contextlib
+import io
 from pathlib import Path
 
 import numpy as np
@@ -43,10 +45,15 @@ def read_mesh(path: str):
         raise InvalidArgument(f"MESH={path!r} has an unknown extension; allowed: {', '.join(MESH_FORMATS)}")
     if not file.is_file():
         raise InvalidArgument(f"MESH={path!r}: no such file")
+    said = io.StringIO()
     try:
-        data = meshio.read(file, file_format=kind)
-    except Exception as error:  # meshio raises many types (ReadError, ValueError, IndexError) for bad files
-        raise InvalidArgument(f"MESH={path!r} cannot be read as {kind.upper()}: {error}") from None
+        # meshio reports some bad files by printing and calling sys.exit (its OFF reader on a
+        # quad), others with ReadError, ValueError or IndexError: all become one line here.
+        with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
+            data = meshio.read(file, file_format=kind)
+    except (Exception, SystemExit) as error:
+        reason = " ".join(said.getvalue().split()) or str(error) or type(error).__name__
+        raise InvalidArgument(f"MESH={path!r} cannot be read as {kind.upper()}: {reason}") from None
     others = sorted({block.type for block in data.cells if block.type not in ("triangle", "vertex", "line")})
     if others:
         raise InvalidArgument(f"MESH={path!r} has {', '.join(others)} cells: only triangle meshes are supported")

@@ -1,0 +1,114 @@
+"""The surface-rings command: bad meshes and points are one-line errors; generated white noise sits on the reference."""
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+
+from derivations.errors import InvalidArgument
+from numeric.mesh import check_mesh
+from whitenoise_verify.cli import main
+
+TRIANGLE = "0 0 0\n1 0 0\n0 1 0\n"
+BAD_MESHES = [  # (file name, contents, words the one-line error must contain)
+    ("nofaces.off", "OFF\n3 0 0\n" + TRIANGLE, "no faces"),
+    ("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"),
+    ("range.off", "OFF\n3 1 0\n" + TRIANGLE + "3 0 1 5\n", "out of range"),
+    ("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "out of range"),
+    ("degenerate.off", "OFF\n4 2 0\n" + TRIANGLE + "2 0 0\n3 0 1 2\n3 0 1 3\n", "degenerate triangle"),
+    ("repeated.off", "OFF\n3 2 0\n" + TRIANGLE + "3 0 1 2\n3 0 1 1\n", "degenerate triangle"),
+    ("nonmanifold.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n",
+     "non-manifold"),
+    ("two.off", "OFF\n6 2 0\n" + TRIANGLE + "5 0 0\n6 0 0\n5 1 0\n3 0 1 2\n3 3 4 5\n", "2 connected components"),
+    ("loose.off", "OFF\n4 1 0\n" + TRIANGLE + "3 3 3\n3 0 1 2\n", "in no triangle"),
+    ("quads.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "triangular"),
+    ("quads.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "only triangle"),
+    ("mesh.xyz", TRIANGLE, "unknown extension"),
+]
+
+
+def one_line_error(capsys, argv, *words):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("whitenoise-verify: error: "), err
+    for word in words:
+        assert word in err, err
+    return err
+
+
+@pytest.mark.parametrize("name,text,words", BAD_MESHES, ids=[m[0] for m in BAD_MESHES])
+def test_a_bad_mesh_is_a_one_line_error(tmp_path, capsys, name, text, words):
+    path = tmp_path / name
+    path.write_text(text)
+    points = tmp_path / "p.txt"
+    points.write_text("0.1 0.1 0\n")
+    one_line_error(capsys, ["surface-rings", str(path), str(points)], words, name)
+
+
+def test_check_mesh_accepts_a_good_mesh_and_names_the_face():
+    m = trimesh.creation.icosphere(1)
+    assert len(check_mesh(m.vertices, m.faces).faces) == 80
+    faces = np.array(m.faces)
+    faces[17] = [0, 0, 1]
+    with pytest.raises(InvalidArgument, match="face 17"):
+        check_mesh(m.vertices, faces)
+
+
+@pytest.fixture(scope="module")
+def sphere_dir(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("surface")
+    trimesh.creation.icosphere(subdivisions=3).export(directory / "sphere.ply")
+    return directory
+
+
+def test_bad_point_files_are_one_line_errors(sphere_dir, tmp_path, capsys):
+    mesh = str(sphere_dir / "sphere.ply")
+    off = tmp_path / "off.txt"
+    off.write_text("# a comment\n1 0 0\n\n0 0 3\n")
+    one_line_error(capsys, ["surface-rings", mesh, str(off)], f"{off}:line 4", "from the mesh")
+    garbled = tmp_path / "garbled.csv"
+    garbled.write_text("1,0,0\n1,0\n")
+    one_line_error(capsys, ["surface-rings", mesh, str(garbled)], f"{garbled}:2", "'x y z'")
+    far = tmp_path / "far.npy"
+    np.save(far, np.array([[1.0, 0, 0], [0, 0, 1], [0, 2, 0]]))
+    one_line_error(capsys, ["surface-rings", mesh, str(far)], f"{far}:row 2")
+    short = tmp_path / "short.txt"
+    short.write_text("1 0 0\n")
+    good = tmp_path / "good.txt"
+    good.write_text("1 0 0\n0 1 0\n")
+    one_line_error(capsys, ["surface-rings", mesh, str(short), str(good)], "different sizes")
+    one_line_error(capsys, ["surface-rings", mesh], "--generate")
+    one_line_error(capsys, ["surface-rings", mesh, str(good), "--modes", "0"], "modes=0")
+    one_line_error(capsys, ["surface-rings", mesh, str(good), "--modes", "1000"], "modes=1000")
+    one_line_error(capsys, ["surface-rings", mesh, str(good), "--band-width", "-1"], "band width")
+
+
+def test_generated_white_noise_sits_on_the_reference(sphere_dir, tmp_path, capsys):
+    mesh = str(sphere_dir / "sphere.ply")
+    assert main(["surface-rings", mesh, "--modes", "24", "--generate", str(tmp_path / "sets"), "--N", "64",
+                 "--K", "40", "--seed", "5"]) == 0
+    files = sorted(str(p) for p in (tmp_path / "sets").iterdir())
+    assert len(files) == 40
+    capsys.readouterr()
+    assert main(["surface-rings", mesh, *files, "--modes", "24", "--json", "--plot", str(tmp_path / "fig")]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert (report["N"], report["K"], report["modes"]) == (64, 40, 24)
+    assert [b["modes"] for b in report["bands"]] == [3, 5, 7, 9]
+    for band in report["bands"]:
+        assert band["white_radial_mean"] == 1.0
+        assert abs(band["radial_mean"] - 1.0) < 4.5 * band["white_radial_mean_sd"]
+        assert abs(band["radial_mean"] - 1.0) < 4.5 * band["radial_mean_se"]
+        assert abs(band["anisotropy_db"] - band["white_anisotropy_db"]) < 4.5 * band["anisotropy_db_se"]
+    assert report["bands"][0]["kappa"] == pytest.approx([1.8] * 3, rel=1e-5)
+    assert (tmp_path / "fig.png").stat().st_size > 0 and (tmp_path / "fig.pdf").stat().st_size > 0
+
+
+def test_text_table_names_the_bands(sphere_dir, tmp_path, capsys):
+    mesh = sphere_dir / "sphere.ply"
+    points = tmp_path / "p.txt"
+    points.write_text("1 0 0\n0 1 0\n0 0 1\n")
+    assert main(["surface-rings", str(mesh), str(points), str(points), "--modes", "8"]) == 0
+    out = capsys.readouterr().out
+    assert "642 vertices" in out and "radial mean" in out and "anisotropy dB" in out
+    assert out.count("sqrt(lambda) <") == 2
