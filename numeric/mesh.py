@@ -146,6 +146,9 @@ class Eigenbasis:
         """sqrt(lambda): the analogue of |k| (on the unit sphere, about l + 1/2)."""
         return np.sqrt(np.maximum(self.eigenvalues, 0.0))
 
+    def first(self, modes: int) -> "Eigenbasis":
+        return Eigenbasis(self.mesh, self.eigenvalues[:modes], self.values[:, :modes], self.solves)
+
     def gram(self) -> np.ndarray:
         """E f_i f_j under the area-uniform measure, from the consistent mass matrix."""
         _, mass = operators(self.mesh)
@@ -174,6 +177,38 @@ def _rayleigh_ritz(stiffness, mass, area: float, vectors: np.ndarray):
     reduced_m = vectors.T @ (mass @ vectors) / area
     eigenvalues, coefficients = eigh((reduced_s + reduced_s.T) / 2, (reduced_m + reduced_m.T) / 2)
     return eigenvalues / area, vectors @ coefficients  # S c = mu (M / area) c, so lambda = mu / area
+
+
+DEGENERATE_GAP = 1e-6  # eigenvalues closer than this (relative) form one eigenspace, e.g. by symmetry
+
+
+def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Fix the basis inside each degenerate eigenspace, which eigsh returns in an arbitrary rotation.
+
+    The P_i of one eigenspace (so a band's anisotropy, not its radial mean) depend on
+    that rotation.  Diagonalizing a fixed generic weight on the vertices inside the
+    eigenspace (seeded numbers by vertex index, stream (12, 2): a weight made of the
+    coordinates would share the mesh's symmetries and leave the rotation free) makes
+    the basis a function of the mesh file alone, the same for any --modes, start vector
+    or BLAS; the sign of each vector is fixed by a second weight.
+    """
+    from scipy.linalg import eigh
+
+    from .streams import stream
+
+    weight, sign_weight = stream(0, 12, 2).random((2, values.shape[0]))
+    values = values.copy()
+    start = 0
+    while start < len(eigenvalues):
+        stop = start + 1
+        while stop < len(eigenvalues) and eigenvalues[stop] - eigenvalues[start] <= DEGENERATE_GAP * eigenvalues[stop]:
+            stop += 1
+        if stop - start > 1:
+            block = values[:, start:stop]
+            _, rotation = eigh(block.T @ (weight[:, None] * block))
+            values[:, start:stop] = block @ rotation
+        start = stop
+    return values * np.where(sign_weight @ values < 0, -1.0, 1.0)
 
 
 def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
@@ -207,7 +242,7 @@ def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
         eigenvalues, vectors = sla.eigsh(stiffness, k=k, M=mass, sigma=sigma, which="LM", OPinv=inverse)
     order = np.argsort(eigenvalues)[1:k]
     ritz, values = _rayleigh_ritz(stiffness, mass, mesh.area, vectors[:, order])
-    return Eigenbasis(mesh, ritz, values, solves[0])
+    return Eigenbasis(mesh, ritz, _canonical(ritz, values), solves[0])
 
 
 def interpolate(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarray) -> np.ndarray:

@@ -4,7 +4,9 @@ Every Monte Carlo stream of the project comes from here, so a result records the
 and key that reproduce it and two purposes never share a stream.  Keys in use:
 (N, block) Monte Carlo blocks; (1, N, repetition) band point sets; (2, N, K) spectrum
 figure; (3, N, block) sphere blocks; (4, N, K) sphere degree rings; (5, N, tag) torus
-point sets.
+point sets; (12, 0, N, K) surface white-noise point sets (``surface-rings --generate``);
+(12, 1, N, block) surface Monte Carlo blocks;
+(12, 2) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces.
 """
 
 from __future__ import annotations

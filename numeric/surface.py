@@ -99,17 +99,24 @@ class Band:
     low: float
     width: float
     modes: np.ndarray  # indices into the eigenbasis
+    complete: bool = True  # False when the next mode beyond the basis would fall in the band too
 
     @property
     def label(self) -> str:
-        return f"{self.low:.4g} <= sqrt(lambda) < {self.low + self.width:.4g}"
+        return f"{self.low:.4g} <= sqrt(lambda) < {self.low + self.width:.4g}" + ("" if self.complete else " (cut)")
 
 
-def bands(basis: Eigenbasis, width: float) -> list[Band]:
-    """Non-empty bands floor(sqrt(lambda) / width) = b, in increasing frequency."""
+def bands(basis: Eigenbasis, width: float, next_frequency: float = math.inf) -> list[Band]:
+    """Non-empty bands floor(sqrt(lambda) / width) = b, in increasing frequency.
+
+    ``next_frequency``, sqrt of the first eigenvalue not in the basis, tells whether the
+    last band holds all its modes or was cut by the number of modes computed.
+    """
     width = check_band_width(width)
     index = np.floor(basis.frequencies / width).astype(np.int64)
-    return [Band(float(b * width), width, np.flatnonzero(index == b)) for b in np.unique(index)]
+    last = int(index.max())
+    return [Band(float(b * width), width, np.flatnonzero(index == b),
+                 complete=not (b == last and next_frequency < (b + 1) * width)) for b in np.unique(index)]
 
 
 @cache

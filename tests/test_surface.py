@@ -211,3 +211,22 @@ def test_monte_carlo_matches_the_discrete_modes_and_rejects_kappa_3():
     assert len(controls) == 1 and controls[0].rejected
     assert all(not c.rejected for c in decided if c.expect == "holds")
     assert len(decided) == 6 * 4 + 1
+
+
+def test_the_basis_inside_degenerate_eigenspaces_does_not_depend_on_how_many_modes_were_asked():
+    """eigsh returns an arbitrary rotation of each eigenspace; the canonical choice removes it (a torus of
+    revolution has many 2-dimensional eigenspaces, cos and sin of the angle around the axis)."""
+    t = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4, major_sections=32, minor_sections=16)
+    mesh = check_mesh(t.vertices, t.faces)
+    a, b = eigenbasis(mesh, 30), eigenbasis(mesh, 37).first(30)
+    pairs = np.flatnonzero(np.diff(a.eigenvalues) < 1e-6 * a.eigenvalues[1:])
+    assert len(pairs) >= 10  # the test exercises degenerate eigenspaces
+    np.testing.assert_allclose(a.values, b.values, atol=1e-8)
+    np.testing.assert_allclose(a.gram(), np.eye(30), atol=1e-12)
+
+
+def test_bands_know_when_the_last_one_is_cut():
+    basis = eigenbasis(icosphere(2), 6)  # degree 2 has 5 modes: only 3 of them computed
+    band_list = bands(basis, 1.0, next_frequency=math.sqrt(6.28))
+    assert [b.complete for b in band_list] == [True, False] and band_list[-1].label.endswith("(cut)")
+    assert bands(basis, 1.0)[-1].complete

@@ -6,6 +6,8 @@ import subprocess
 import sys
 import time
 
+from .surface_command import bench_lines as surface_bench  # noqa: F401 (issue 12: the surface eigen-solve goal)
+
 
 def symbolic_cold_run(repeat: int) -> list[float]:
     """Wall-clock seconds of a fresh interpreter running the symbolic check, ``repeat`` times."""

@@ -197,9 +197,9 @@ def _finite(text: str) -> float:
 
 
 def run_bench(repeat: int) -> int:
-    from .bench import kernel_throughput, peak_memory, symbolic_cold_run
+    from .bench import kernel_throughput, peak_memory, surface_bench, symbolic_cold_run
 
-    for line in kernel_throughput() + peak_memory():
+    for line in kernel_throughput() + peak_memory() + surface_bench():
         print(line, flush=True)
     times = symbolic_cold_run(repeat)
     best, median = min(times), sorted(times)[len(times) // 2]

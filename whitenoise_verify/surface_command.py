@@ -80,13 +80,18 @@ def _positive(name: str):
 
 
 def _eigenbasis(mesh, modes: int):
+    """The first ``modes`` modes and the frequency of the next one (to tell whether the last band is cut)."""
+    import math
+
     from tqdm import tqdm
 
     from numeric.mesh import check_modes, eigenbasis
 
     check_modes(modes, mesh)
+    extra = 1 if modes + 1 <= len(mesh.vertices) - 2 else 0
     with tqdm(desc="eigen-solve", unit="solve", file=sys.stderr, delay=1.0, disable=None) as bar:
-        return eigenbasis(mesh, modes, progress=lambda done: bar.update(1))
+        basis = eigenbasis(mesh, modes + extra, progress=lambda done: bar.update(1))
+    return basis.first(modes), (float(basis.frequencies[modes]) if extra else math.inf)
 
 
 def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> int:
@@ -140,6 +145,8 @@ def _table(mesh_name, basis, measured, n_samples: int, runs_k: int) -> str:
              f"{runs_k} point sets of N = {n_samples}; per band: measured (jackknife SE over the K sets) and "
              f"exact white noise of the same N and K (its SD for the radial mean)",
              f"  {'band':<34} {'modes':>5}  {'radial mean':>17} {'white':>16}  {'anisotropy dB':>18} {'white':>9}"]
+    if not measured[-1].reference.band.complete:
+        lines.insert(2, "(cut): the last band has more modes than --modes computed; raise --modes to fill it")
     for m in measured:
         r, ref = m.ring, m.reference
         lines.append(f"  {r.label:<34} {r.size:>5}  {r.mean:8.4f} ({r.mean_se:6.4f}) {ref.mean:7.4f} ({ref.mean_sd:6.4f})"
@@ -155,6 +162,7 @@ def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, ru
     moments = fourth_moments(basis)
     finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
     bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
+                  complete=m.reference.band.complete,
                   eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
                   kappa=np.diag(moments)[m.reference.band.modes].tolist(),
                   radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
@@ -218,12 +226,12 @@ def run(args) -> int:
         raise InvalidArgument("surface-rings --generate writes point sets: give no point files with it")
     mesh = read_mesh(args.mesh)
     width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
-    basis = _eigenbasis(mesh, args.modes)
+    basis, next_frequency = _eigenbasis(mesh, args.modes)
     if args.generate is not None:
         return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
     triangles, barycentric = _located(mesh, args.files, args.tolerance)
     runs_k, n_samples = triangles.shape
-    band_list = bands(basis, width)
+    band_list = bands(basis, width, next_frequency)
     measured = measure_bands(periodograms(basis, triangles, barycentric), n_samples, band_list,
                              reference(basis, band_list, n_samples, runs_k))
     if args.json:
@@ -233,3 +241,31 @@ def run(args) -> int:
     if args.plot:
         _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}")
     return 0
+
+
+_BENCH_PROBE = """
+import resource, time
+import trimesh
+from numeric.mesh import check_mesh, eigenbasis
+from numeric.surface import fourth_moments
+m = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4, major_sections={major}, minor_sections={minor})
+start = time.perf_counter()
+basis = eigenbasis(check_mesh(m.vertices, m.faces), {modes})
+solved = time.perf_counter()
+fourth_moments(basis)
+done = time.perf_counter()
+print(len(m.vertices), solved - start, done - solved, basis.solves,
+      resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def bench_lines(modes: int = 200, major: int = 200, minor: int = 100) -> list[str]:
+    """Wall-clock and peak RSS of a fresh process: M modes of a (major x minor)-vertex torus, and all c_ij."""
+    import subprocess
+
+    probe = _BENCH_PROBE.format(modes=modes, major=major, minor=minor)
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+    vertices, solve, moments, solves, rss = int(out[0]), float(out[1]), float(out[2]), int(out[3]), int(out[4])
+    return [f"surface eigenbasis, M = {modes} modes of a {vertices}-vertex torus mesh (trimesh), fresh process:",
+            f"  eigen-solve (checks, operators, shift-invert eigsh, Rayleigh-Ritz) {solve:6.2f} s, {solves} solves",
+            f"  all E f_i^2 f_j^2 by exact quadrature {moments:6.2f} s;  peak RSS {rss / 1024:6.0f} MiB"]
