@@ -211,6 +211,15 @@ def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
     return values * np.where(sign_weight @ values < 0, -1.0, 1.0)
 
 
+def one_blas_thread():
+    """BLAS on one thread: ARPACK's level-2 calls gain little from threads, and on a shared
+    2-core machine two spinning OpenBLAS threads made the 200-mode solve 3-4 times slower
+    (96 s against 27 s at load 8, measured here)."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
     """The first ``modes`` non-constant eigenfunctions, normalized under the area-uniform measure.
 
@@ -239,7 +248,8 @@ def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
 
         eigenvalues, vectors = eigh(stiffness.toarray(), mass.toarray())
     else:
-        eigenvalues, vectors = sla.eigsh(stiffness, k=k, M=mass, sigma=sigma, which="LM", OPinv=inverse)
+        with one_blas_thread():
+            eigenvalues, vectors = sla.eigsh(stiffness, k=k, M=mass, sigma=sigma, which="LM", OPinv=inverse)
     order = np.argsort(eigenvalues)[1:k]
     ritz, values = _rayleigh_ritz(stiffness, mass, mesh.area, vectors[:, order])
     return Eigenbasis(mesh, ritz, _canonical(ritz, values), solves[0])

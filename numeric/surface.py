@@ -30,7 +30,7 @@ from derivations import N as N_symbol
 from derivations.errors import InvalidArgument
 from derivations.general import cross, general_covariance, general_mean_power, general_variance, kappa, rho
 
-from .mesh import Eigenbasis, area_uniform, interpolate
+from .mesh import Eigenbasis, area_uniform, interpolate, one_blas_thread
 from .rings import Ring, expected_unbiased_variance
 from .streams import stream
 
@@ -71,11 +71,12 @@ def fourth_moments(basis: Eigenbasis, modes: np.ndarray | None = None, chunk: in
     root = np.linalg.cholesky(quadratic_gram()).T  # G = R^T R
     weights = np.sqrt(mesh.areas / mesh.area)
     total = np.zeros((values.shape[1], values.shape[1]))
-    for start in range(0, len(mesh.faces), chunk):
-        part = slice(start, start + chunk)
-        q = _square_coefficients(values[mesh.faces[part]])  # (triangles, 6, modes)
-        u = (np.einsum("pq,tqm->tpm", root, q) * weights[part, None, None]).reshape(-1, values.shape[1])
-        total += u.T @ u
+    with one_blas_thread():  # see numeric.mesh.one_blas_thread
+        for start in range(0, len(mesh.faces), chunk):
+            part = slice(start, start + chunk)
+            q = _square_coefficients(values[mesh.faces[part]])  # (triangles, 6, modes)
+            u = (np.einsum("pq,tqm->tpm", root, q) * weights[part, None, None]).reshape(-1, values.shape[1])
+            total += u.T @ u
     return total
 
 

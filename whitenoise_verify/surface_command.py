@@ -261,11 +261,14 @@ print(len(m.vertices), solved - start, done - solved, basis.solves,
 
 def bench_lines(modes: int = 200, major: int = 200, minor: int = 100) -> list[str]:
     """Wall-clock and peak RSS of a fresh process: M modes of a (major x minor)-vertex torus, and all c_ij."""
+    import os
     import subprocess
 
+    load = os.getloadavg()[0]  # the machine is shared: the figure means little without it
     probe = _BENCH_PROBE.format(modes=modes, major=major, minor=minor)
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
     vertices, solve, moments, solves, rss = int(out[0]), float(out[1]), float(out[2]), int(out[3]), int(out[4])
-    return [f"surface eigenbasis, M = {modes} modes of a {vertices}-vertex torus mesh (trimesh), fresh process:",
+    return [f"surface eigenbasis, M = {modes} modes of a {vertices}-vertex torus mesh (trimesh), fresh process, "
+            f"load average {load:.1f} at the start:",
             f"  eigen-solve (checks, operators, shift-invert eigsh, Rayleigh-Ritz) {solve:6.2f} s, {solves} solves",
             f"  all E f_i^2 f_j^2 by exact quadrature {moments:6.2f} s;  peak RSS {rss / 1024:6.0f} MiB"]

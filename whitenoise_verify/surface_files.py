@@ -30,7 +30,7 @@ def _require(module: str):
 
 
 def require_surface_libraries() -> None:
-    for module in ("scipy", "igl", "meshio"):
+    for module in ("scipy", "igl", "meshio", "threadpoolctl"):
         _require(module)
 
 
