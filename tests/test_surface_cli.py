@@ -112,3 +112,17 @@ def test_text_table_names_the_bands(sphere_dir, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "642 vertices" in out and "radial mean" in out and "anisotropy dB" in out
     assert out.count("sqrt(lambda) <") == 2
+
+
+def test_check_passes_on_a_mesh_and_fails_with_wrong_kappas(sphere_dir, capsys, monkeypatch):
+    mesh = str(sphere_dir / "sphere.ply")
+    assert main(["surface-rings", mesh, "--modes", "6", "--check", "8000", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["ok"] and len(report["checks"]) == 6 * 4 + 1
+    assert [c["rejected"] for c in report["checks"] if c["expect"] == "fails"] == [True]
+    import numeric.surface_checks
+
+    # a wrong operator's moments (the Gaussian kappa = 3 for every mode): the true Var P checks must now fail
+    monkeypatch.setattr(numeric.surface_checks, "kappas", lambda basis: np.full(len(basis.eigenvalues), 3.0))
+    assert main(["surface-rings", mesh, "--modes", "6", "--check", "8000"]) == 1
+    assert "REJECTED Var P" in capsys.readouterr().out

@@ -68,6 +68,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
                    help="generated sets (default 10)")
     p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+    p.add_argument("--check", metavar="RUNS", type=_argument("check", int, "an integer", _at_least_one("check")),
+                   help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode by Monte Carlo "
+                        "(RUNS point sets at N = 2 and 16, Holm at 1e-6, kappa = 3 as a control that must fail)")
 
 
 def _positive(name: str):
@@ -107,6 +110,36 @@ def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> in
         write_points(out / f"points-{i:03d}.txt", positions(basis.mesh, triangles[i], barycentric[i]))
     print(f"wrote {sets} area-uniform white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
     return 0
+
+
+CHECK_N = (2, 16)
+
+
+def _check(basis, runs: int, seed: int, as_json: bool) -> int:
+    """The Monte Carlo check of the discrete modes on the user's mesh: exit 0 when it comes out as it must."""
+    from numeric.surface_checks import decide, mode_checks
+
+    checks = [c for n in CHECK_N for c in mode_checks(basis, n, runs, seed, control_kappa=3.0 if n == 2 else None)]
+    decided, z_crit = decide(checks)
+    ok = all(c.ok for c in decided)
+    if as_json:
+        print(json.dumps(dict(ok=ok, z_crit=z_crit, runs=runs, seed=seed, checks=[
+            dict(label=c.label, N=c.N, expect=c.expect, tested=c.tested, estimate=c.estimate, se=c.se, z=c.z,
+                 rejected=c.rejected, ok=c.ok) for c in decided]), indent=1))
+        return 0 if ok else 1
+    true = [c for c in decided if c.expect == "holds"]
+    worst = max(true, key=lambda c: abs(c.z))
+    print(f"{len(decided)} z-tests ({len(basis.eigenvalues)} modes, N = {', '.join(map(str, CHECK_N))}, {runs} point "
+          f"sets each, seed {seed}), Holm at family-wise error 1e-6, first critical |z| {z_crit:.2f}")
+    print(f"  true statements: {sum(not c.rejected for c in true)} of {len(true)} hold; largest |z| {abs(worst.z):.2f} "
+          f"({worst.label}, N = {worst.N})")
+    for c in decided:
+        if c.expect == "fails":
+            print(f"  control {c.label}, N = {c.N}: z = {c.z:.1f}, {'rejected as it must be' if c.rejected else 'NOT rejected'}")
+    for c in decided:
+        if not c.ok and c.expect == "holds":
+            print(f"  REJECTED {c.label}, N = {c.N}: estimate {c.estimate:.6g} +- {c.se:.2g}, exact {c.tested:.6g}")
+    return 0 if ok else 1
 
 
 def _located(mesh, files: list[str], tolerance: float):
@@ -220,13 +253,16 @@ def run(args) -> int:
     from .surface_files import read_mesh, require_surface_libraries
 
     require_surface_libraries()
-    if not args.files and args.generate is None:
-        raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR")
-    if args.files and args.generate is not None:
-        raise InvalidArgument("surface-rings --generate writes point sets: give no point files with it")
+    instead = [name for name, given in (("--generate", args.generate), ("--check", args.check)) if given is not None]
+    if not args.files and not instead:
+        raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR, or --check RUNS")
+    if (args.files and instead) or len(instead) > 1:
+        raise InvalidArgument(f"surface-rings {' and '.join(instead)}: give point files, --generate or --check alone")
     mesh = read_mesh(args.mesh)
     width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
     basis, next_frequency = _eigenbasis(mesh, args.modes)
+    if args.check is not None:
+        return _check(basis, args.check, args.seed, args.json)
     if args.generate is not None:
         return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
     triangles, barycentric = _located(mesh, args.files, args.tolerance)
