@@ -230,3 +230,37 @@ def test_bands_know_when_the_last_one_is_cut():
     band_list = bands(basis, 1.0, next_frequency=math.sqrt(6.28))
     assert [b.complete for b in band_list] == [True, False] and band_list[-1].label.endswith("(cut)")
     assert bands(basis, 1.0)[-1].complete
+
+
+def test_the_inertia_count_matches_a_dense_solve():
+    import scipy.linalg
+
+    from numeric.mesh import eigenvalues_below
+
+    mesh = icosphere(2)
+    stiffness, mass = operators(mesh)
+    dense = scipy.linalg.eigh(stiffness.toarray(), mass.toarray(), eigvals_only=True)
+    for tau in (1.0, 2.5, 6.5, 20.0, 45.0):
+        assert eigenvalues_below(stiffness, mass, tau) == int((dense < tau).sum())
+
+
+def test_an_eigenvalue_missed_by_lanczos_is_detected_and_solved_again(monkeypatch):
+    """eigsh can miss one copy of a multiple eigenvalue; simulate it once and expect the retry to repair it."""
+    import scipy.sparse.linalg as sla
+
+    real, calls = sla.eigsh, []
+
+    def forgetful(*args, **kwargs):
+        w, v = real(*args, **kwargs)
+        calls.append(kwargs["k"])
+        if len(calls) == 1:  # drop one copy of the degree-2 eigenvalue
+            return np.delete(w, 5), np.delete(v, 5, axis=1)
+        return w, v
+
+    mesh = icosphere(2)
+    expected = eigenbasis(mesh, 11)  # whole eigenspaces (3 + 5 + 3): a cut one has no fixed basis
+    monkeypatch.setattr(sla, "eigsh", forgetful)
+    repaired = eigenbasis(mesh, 11)
+    assert len(calls) >= 2 and calls[1] > calls[0]
+    np.testing.assert_allclose(repaired.eigenvalues, expected.eigenvalues, rtol=1e-10)
+    np.testing.assert_allclose(repaired.values, expected.values, atol=1e-8)
