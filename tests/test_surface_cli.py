@@ -108,7 +108,9 @@ def test_text_table_names_the_bands(sphere_dir, tmp_path, capsys):
     mesh = sphere_dir / "sphere.ply"
     points = tmp_path / "p.txt"
     points.write_text("1 0 0\n0 1 0\n0 0 1\n")
-    assert main(["surface-rings", str(mesh), str(points), str(points), "--modes", "8"]) == 0
+    assert main(["surface-rings", str(mesh), str(points), str(points), "--modes", "8",
+                 "--plot", str(tmp_path / "bands.png")]) == 0
+    assert sorted(p.name for p in tmp_path.glob("bands*")) == ["bands.pdf", "bands.png"]
     out = capsys.readouterr().out
     assert "642 vertices" in out and "radial mean" in out and "anisotropy dB" in out
     assert out.count("sqrt(lambda) <") == 2

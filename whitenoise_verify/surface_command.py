@@ -241,6 +241,8 @@ def _plot(measured, out: str, title: str) -> None:
     from whitenoise_io import output_directory, save_figure_atomic
 
     target = Path(out)
+    if target.suffix.lower() in (".png", ".pdf"):  # "--plot bands.png" means the stem bands
+        target = target.with_suffix("")
     output_directory(str(target.parent) if str(target.parent) else ".")
     fig = figure(measured, title)
     for suffix in (".png", ".pdf"):
