@@ -144,6 +144,7 @@ class BandReference:
     mean: float
     mean_sd: float  # standard deviation of the radial mean
     variance: float  # E of the unbiased variance over the band
+    kappa: np.ndarray  # E f_i^4 of the band's modes
 
     @property
     def anisotropy_db(self) -> float:
@@ -157,7 +158,8 @@ def reference(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: 
         cov = periodogram_covariance(moments[np.ix_(band.modes, band.modes)], n_samples) / runs_k
         size = len(band.modes)
         variance = expected_unbiased_variance(cov) if size > 1 else math.nan
-        out.append(BandReference(band, _closed_forms()[0], math.sqrt(cov.sum()) / size, variance))
+        out.append(BandReference(band, _closed_forms()[0], math.sqrt(cov.sum()) / size, variance,
+                                 np.diag(moments)[band.modes].copy()))
     return out
 
 

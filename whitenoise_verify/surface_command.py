@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from derivations.errors import InvalidArgument
+from whitenoise_io.exits import EXIT_DIFFERS, EXIT_OK
 
 DEFAULT_MODES = 48  # degrees 1..6 on a sphere
 DEFAULT_TOLERANCE = 1e-3
@@ -109,7 +110,7 @@ def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> in
     for i in range(sets):
         write_points(out / f"points-{i:03d}.txt", positions(basis.mesh, triangles[i], barycentric[i]))
     print(f"wrote {sets} area-uniform white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
-    return 0
+    return EXIT_OK
 
 
 CHECK_N = (2, 16)
@@ -126,7 +127,7 @@ def _check(basis, runs: int, seed: int, as_json: bool) -> int:
         print(json.dumps(dict(ok=ok, z_crit=z_crit, runs=runs, seed=seed, checks=[
             dict(label=c.label, N=c.N, expect=c.expect, tested=c.tested, estimate=c.estimate, se=c.se, z=c.z,
                  rejected=c.rejected, ok=c.ok) for c in decided]), indent=1))
-        return 0 if ok else 1
+        return EXIT_OK if ok else EXIT_DIFFERS
     true = [c for c in decided if c.expect == "holds"]
     worst = max(true, key=lambda c: abs(c.z))
     print(f"{len(decided)} z-tests ({len(basis.eigenvalues)} modes, N = {', '.join(map(str, CHECK_N))}, {runs} point "
@@ -139,7 +140,7 @@ def _check(basis, runs: int, seed: int, as_json: bool) -> int:
     for c in decided:
         if not c.ok and c.expect == "holds":
             print(f"  REJECTED {c.label}, N = {c.N}: estimate {c.estimate:.6g} +- {c.se:.2g}, exact {c.tested:.6g}")
-    return 0 if ok else 1
+    return EXIT_OK if ok else EXIT_DIFFERS
 
 
 def _located(mesh, files: list[str], tolerance: float):
@@ -188,16 +189,11 @@ def _table(mesh_name, basis, measured, n_samples: int, runs_k: int) -> str:
 
 
 def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int) -> dict:
-    import numpy as np
-
-    from numeric.surface import fourth_moments
-
-    moments = fourth_moments(basis)
     finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
     bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
                   complete=m.reference.band.complete,
                   eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
-                  kappa=np.diag(moments)[m.reference.band.modes].tolist(),
+                  kappa=m.reference.kappa.tolist(),
                   radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
                   white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
                   band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.variance),
@@ -278,7 +274,7 @@ def run(args) -> int:
         print(_table(args.mesh, basis, measured, n_samples, runs_k))
     if args.plot:
         _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}")
-    return 0
+    return EXIT_OK
 
 
 _BENCH_PROBE = """
