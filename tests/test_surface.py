@@ -16,7 +16,7 @@ from numeric.streams import stream
 from numeric.surface import (
     bands, fourth_moments, kappas, monomial_mean, periodograms, quadratic_gram, reference, white_noise_sets,
 )
-from numeric.surface_checks import decide, mode_checks
+from numeric.surface_checks import band_checks, decide, mode_checks
 
 
 def icosphere(subdivisions: int):
@@ -200,17 +200,20 @@ def test_bands_partition_the_modes_by_frequency():
 
 # --- Monte Carlo -----------------------------------------------------------------------------------------
 
-def test_monte_carlo_matches_the_discrete_modes_and_rejects_kappa_3():
-    """E[P] = 1 and Var P = 2 - (3 - kappa_i)/N on a mesh without symmetry, Holm at FWER 1e-6."""
-    basis = eigenbasis(bumpy_sphere(), 6)
-    assert np.abs(kappas(basis) - 1.8).max() > 0.05  # not the sphere's values: the discrete kappas are tested
-    checks = mode_checks(basis, 2, 20000, seed=0) + mode_checks(basis, 16, 20000, seed=0, control_kappa=None)
+def test_monte_carlo_matches_the_discrete_modes_and_bands_and_rejects_the_controls():
+    """E[P] = 1, Var P = 2 - (3 - kappa_i)/N and the band variances with covariances counted, on a mesh
+    without symmetry, Holm at FWER 1e-6; kappa = 3 and 'covariances ignored' must be rejected."""
+    basis = eigenbasis(bumpy_sphere(), 15)
+    assert np.abs(kappas(basis)[3:8] - 15 / 7).max() > 0.1  # not the sphere's values: the discrete kappas are tested
+    band_list = bands(basis, 1.2)
+    assert sorted(len(b.modes) for b in band_list) == [1, 7, 7]
+    checks = (mode_checks(basis, 2, 20000, seed=0) + mode_checks(basis, 16, 20000, seed=0, control_kappa=None)
+              + band_checks(basis, band_list, 2, 80000, seed=0))
     decided, z_crit = decide(checks)
-    assert z_crit > 5
-    controls = [c for c in decided if c.expect == "fails"]
-    assert len(controls) == 1 and controls[0].rejected
+    assert z_crit > 5 and len(decided) == 15 * 4 + 1 + 2 + 1
+    controls = [c for c in decided if c.group == "control"]
+    assert [c.expect for c in controls] == ["fails", "fails"] and all(c.rejected for c in controls)
     assert all(not c.rejected for c in decided if c.expect == "holds")
-    assert len(decided) == 6 * 4 + 1
 
 
 def test_the_basis_inside_degenerate_eigenspaces_does_not_depend_on_how_many_modes_were_asked():

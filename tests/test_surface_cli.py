@@ -120,8 +120,9 @@ def test_check_passes_on_a_mesh_and_fails_with_wrong_kappas(sphere_dir, capsys, 
     mesh = str(sphere_dir / "sphere.ply")
     assert main(["surface-rings", mesh, "--modes", "6", "--check", "8000", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["ok"] and len(report["checks"]) == 6 * 4 + 1
-    assert [c["rejected"] for c in report["checks"] if c["expect"] == "fails"] == [True]
+    assert report["ok"] and len(report["checks"]) == 6 * 4 + 1 + 2 + 1  # two complete bands, 3 and 3 of 5 modes
+    assert [c["rejected"] for c in report["checks"] if c["expect"] == "fails"] == [True] * len(
+        [c for c in report["checks"] if c["expect"] == "fails"])
     import numeric.surface_checks
 
     # a wrong operator's moments (the Gaussian kappa = 3 for every mode): the true Var P checks must now fail

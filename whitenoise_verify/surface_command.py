@@ -70,8 +70,9 @@ def add_parser(subparsers) -> None:
                    help="generated sets (default 10)")
     p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
     p.add_argument("--check", metavar="RUNS", type=_argument("check", int, "an integer", _at_least_one("check")),
-                   help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode by Monte Carlo "
-                        "(RUNS point sets at N = 2 and 16, Holm at 1e-6, kappa = 3 as a control that must fail)")
+                   help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode (N = 2 and 16) and "
+                        "each band's variance (N = 2) by Monte Carlo with RUNS point sets, Holm at 1e-6, with "
+                        "controls that must fail")
 
 
 def _positive(name: str):
@@ -116,11 +117,12 @@ def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> in
 CHECK_N = (2, 16)
 
 
-def _check(basis, runs: int, seed: int, as_json: bool) -> int:
-    """The Monte Carlo check of the discrete modes on the user's mesh: exit 0 when it comes out as it must."""
-    from numeric.surface_checks import decide, mode_checks
+def _check(basis, band_list, runs: int, seed: int, as_json: bool) -> int:
+    """The Monte Carlo check of the discrete modes and bands on the user's mesh: exit 0 when it comes out as it must."""
+    from numeric.surface_checks import band_checks, decide, mode_checks
 
     checks = [c for n in CHECK_N for c in mode_checks(basis, n, runs, seed, control_kappa=3.0 if n == 2 else None)]
+    checks += band_checks(basis, band_list, CHECK_N[0], runs, seed)
     decided, z_crit = decide(checks)
     ok = all(c.ok for c in decided)
     if as_json:
@@ -135,8 +137,10 @@ def _check(basis, runs: int, seed: int, as_json: bool) -> int:
     print(f"  true statements: {sum(not c.rejected for c in true)} of {len(true)} hold; largest |z| {abs(worst.z):.2f} "
           f"({worst.label}, N = {worst.N})")
     for c in decided:
-        if c.expect == "fails":
-            print(f"  control {c.label}, N = {c.N}: z = {c.z:.1f}, {'rejected as it must be' if c.rejected else 'NOT rejected'}")
+        if c.group == "control":
+            verdict = {"fails": "rejected as it must be" if c.rejected else "NOT rejected",
+                       "unresolved": "too close to tell apart with these runs"}[c.expect]
+            print(f"  control {c.label}, N = {c.N}: z = {c.z:.1f}, {verdict}")
     for c in decided:
         if not c.ok and c.expect == "holds":
             print(f"  REJECTED {c.label}, N = {c.N}: estimate {c.estimate:.6g} +- {c.se:.2g}, exact {c.tested:.6g}")
@@ -260,7 +264,7 @@ def run(args) -> int:
     width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
     basis, next_frequency = _eigenbasis(mesh, args.modes)
     if args.check is not None:
-        return _check(basis, args.check, args.seed, args.json)
+        return _check(basis, bands(basis, width, next_frequency), args.check, args.seed, args.json)
     if args.generate is not None:
         return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
     triangles, barycentric = _located(mesh, args.files, args.tolerance)
