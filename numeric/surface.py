@@ -163,11 +163,25 @@ def reference(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: 
     return out
 
 
+_CHUNK_VALUES = 1 << 22  # point x mode values per chunk: the interpolation holds 3 times that (about 100 MB)
+
+
 def periodograms(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarray) -> np.ndarray:
-    """P_i = (sum_j f_i(x_j))^2 / N of each set: triangles (sets, N), barycentric (sets, N, 3) -> (sets, modes)."""
+    """P_i = (sum_j f_i(x_j))^2 / N of each set: triangles (sets, N), barycentric (sets, N, 3) -> (sets, modes).
+
+    The points are interpolated in chunks, so memory does not grow with sets x N.
+    """
     sets, n_samples = triangles.shape
-    values = interpolate(basis, triangles.ravel(), barycentric.reshape(-1, 3))
-    return values.reshape(sets, n_samples, -1).sum(axis=1) ** 2 / n_samples
+    flat_triangles, flat_barycentric = triangles.ravel(), barycentric.reshape(-1, 3)
+    sums = np.zeros((sets, basis.values.shape[1]))
+    chunk = max(1, _CHUNK_VALUES // basis.values.shape[1])
+    for start in range(0, sets * n_samples, chunk):
+        stop = min(start + chunk, sets * n_samples)
+        values = interpolate(basis, flat_triangles[start:stop], flat_barycentric[start:stop])
+        owner = np.arange(start, stop) // n_samples
+        first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])  # where each set's run begins
+        sums[owner[first]] += np.add.reduceat(values, first, axis=0)
+    return sums**2 / n_samples
 
 
 def _band_statistics(p: np.ndarray) -> np.ndarray:
@@ -212,3 +226,30 @@ def white_noise_sets(basis: Eigenbasis, seed: int, n_samples: int, runs_k: int):
     triangles, barycentric = area_uniform(basis.mesh, stream(seed, STREAM_TAG, 0, n_samples, runs_k),
                                           runs_k * n_samples)
     return triangles.reshape(runs_k, n_samples), barycentric.reshape(runs_k, n_samples, 3)
+
+
+ENVELOPE = (0.05, 0.95)
+_ENVELOPE_POINTS = 1 << 20  # points drawn per block of replicas (periodograms then go in chunks)
+
+
+def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int, replicas: int,
+                   seed: int = 0) -> np.ndarray:
+    """The 5% and 95% quantiles of white noise's radial mean and anisotropy (dB) per band, by Monte Carlo.
+
+    ``replicas`` measurements of K sets of N area-uniform points each, in the same basis
+    and bands; shape (bands, 2 statistics (radial mean, anisotropy dB), 2 quantiles).
+    The exact reference gives the expectations; this gives the spread of one
+    measurement, which for a band of few modes is wide and skewed in dB.
+    Streams (12, 5, N, K, block).
+    """
+    per_block = max(1, _ENVELOPE_POINTS // (runs_k * n_samples))
+    stats = []
+    for block, start in enumerate(range(0, replicas, per_block)):
+        size = min(per_block, replicas - start)
+        rng = stream(seed, STREAM_TAG, 5, n_samples, runs_k, block)
+        triangles, barycentric = area_uniform(basis.mesh, rng, size * runs_k * n_samples)
+        p = periodograms(basis, triangles.reshape(-1, n_samples), barycentric.reshape(-1, n_samples, 3))
+        averaged = p.reshape(size, runs_k, -1).mean(axis=1)
+        stats.append(np.stack([_band_statistics(averaged[:, b.modes])[[0, 2]] for b in band_list]))
+    values = np.concatenate(stats, axis=2)  # (bands, 2, replicas)
+    return np.quantile(values, ENVELOPE, axis=2).transpose(1, 2, 0)

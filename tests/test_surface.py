@@ -267,3 +267,27 @@ def test_an_eigenvalue_missed_by_lanczos_is_detected_and_solved_again(monkeypatc
     assert len(calls) >= 2 and calls[1] > calls[0]
     np.testing.assert_allclose(repaired.eigenvalues, expected.eigenvalues, rtol=1e-10)
     np.testing.assert_allclose(repaired.values, expected.values, atol=1e-8)
+
+
+def test_white_envelope_spans_the_exact_spread_of_the_radial_mean():
+    from numeric.surface import white_envelope
+
+    basis = eigenbasis(icosphere(2), 8)
+    band_list = bands(basis, 1.0)
+    refs = reference(basis, band_list, 16, 10)
+    envelope = white_envelope(basis, band_list, 16, 10, 2000, seed=0)
+    assert envelope.shape == (2, 2, 2)
+    for (mean_range, db_range), ref in zip(envelope, refs):
+        assert mean_range[0] < 1.0 < mean_range[1] and db_range[0] < ref.anisotropy_db < db_range[1]
+        # nearly Gaussian at K = 10: the 5-95% range is about 2 x 1.645 exact standard deviations
+        assert (mean_range[1] - mean_range[0]) / (2 * 1.645 * ref.mean_sd) == pytest.approx(1.0, abs=0.15)
+
+
+def test_periodograms_do_not_depend_on_the_chunking(monkeypatch):
+    import numeric.surface
+
+    basis = eigenbasis(bumpy_sphere(), 5)
+    triangles, barycentric = white_noise_sets(basis, 4, 13, 6)
+    whole = periodograms(basis, triangles, barycentric)
+    monkeypatch.setattr(numeric.surface, "_CHUNK_VALUES", 5 * 7)  # 7 points a chunk: sets split across chunks
+    np.testing.assert_allclose(periodograms(basis, triangles, barycentric), whole, rtol=1e-12)

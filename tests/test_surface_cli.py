@@ -91,7 +91,8 @@ def test_generated_white_noise_sits_on_the_reference(sphere_dir, tmp_path, capsy
     files = sorted(str(p) for p in (tmp_path / "sets").iterdir())
     assert len(files) == 40
     capsys.readouterr()
-    assert main(["surface-rings", mesh, *files, "--modes", "24", "--json", "--plot", str(tmp_path / "fig")]) == 0
+    assert main(["surface-rings", mesh, *files, "--modes", "24", "--json", "--plot", str(tmp_path / "fig"),
+                 "--envelope", "100"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert (report["N"], report["K"], report["modes"]) == (64, 40, 24)
     assert [b["modes"] for b in report["bands"]] == [3, 5, 7, 9]
@@ -100,6 +101,8 @@ def test_generated_white_noise_sits_on_the_reference(sphere_dir, tmp_path, capsy
         assert abs(band["radial_mean"] - 1.0) < 4.5 * band["white_radial_mean_sd"]
         assert abs(band["radial_mean"] - 1.0) < 4.5 * band["radial_mean_se"]
         assert abs(band["anisotropy_db"] - band["white_anisotropy_db"]) < 4.5 * band["anisotropy_db_se"]
+        low, high = band["white_anisotropy_db_5_95"]
+        assert low < band["white_anisotropy_db"] < high and band["white_radial_mean_5_95"][0] < 1.0
     assert report["bands"][0]["kappa"] == pytest.approx([1.8] * 3, rel=1e-5)
     assert (tmp_path / "fig.png").stat().st_size > 0 and (tmp_path / "fig.pdf").stat().st_size > 0
 

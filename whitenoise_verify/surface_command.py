@@ -69,6 +69,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
                    help="generated sets (default 10)")
     p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+    p.add_argument("--envelope", metavar="R", type=_argument("envelope", int, "an integer", _at_least_one("envelope")),
+                   help="also simulate R white-noise measurements of the same N and K on the mesh and show the 5-95%% "
+                        "range of each band's radial mean and anisotropy (dB)")
     p.add_argument("--check", metavar="RUNS", type=_argument("check", int, "an integer", _at_least_one("check")),
                    help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode (N = 2 and 16) and "
                         "each band's variance (N = 2) by Monte Carlo with RUNS point sets, Holm at 1e-6, with "
@@ -176,23 +179,32 @@ def _located(mesh, files: list[str], tolerance: float):
     return np.stack(triangles), np.stack(barycentric)
 
 
-def _table(mesh_name, basis, measured, n_samples: int, runs_k: int) -> str:
+def _range(envelope, j: int, stat: int, digits: int) -> str:
+    if envelope is None:
+        return ""
+    low, high = envelope[j, stat]
+    return f" [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def _table(mesh_name, basis, measured, n_samples: int, runs_k: int, envelope=None) -> str:
     lines = [f"mesh {mesh_name}: {len(basis.mesh.vertices)} vertices, {len(basis.mesh.faces)} triangles, "
              f"area {basis.mesh.area:.6g}; {len(basis.eigenvalues)} modes, sqrt(lambda) "
              f"{basis.frequencies[0]:.4g} .. {basis.frequencies[-1]:.4g}",
              f"{runs_k} point sets of N = {n_samples}; per band: measured (jackknife SE over the K sets) and "
-             f"exact white noise of the same N and K (its SD for the radial mean)",
+             f"exact white noise of the same N and K (its SD for the radial mean)"
+             + ("; [5%, 95%] of simulated white-noise measurements" if envelope is not None else ""),
              f"  {'band':<34} {'modes':>5}  {'radial mean':>17} {'white':>16}  {'anisotropy dB':>18} {'white':>9}"]
     if not measured[-1].reference.band.complete:
         lines.insert(2, "(cut): the last band has more modes than --modes computed; raise --modes to fill it")
-    for m in measured:
+    for j, m in enumerate(measured):
         r, ref = m.ring, m.reference
         lines.append(f"  {r.label:<34} {r.size:>5}  {r.mean:8.4f} ({r.mean_se:6.4f}) {ref.mean:7.4f} ({ref.mean_sd:6.4f})"
-                     f"  {r.anisotropy_db:8.3f} ({m.anisotropy_db_se:6.3f}) {ref.anisotropy_db:9.3f}")
+                     f"{_range(envelope, j, 0, 3)}  {r.anisotropy_db:8.3f} ({m.anisotropy_db_se:6.3f}) "
+                     f"{ref.anisotropy_db:9.3f}{_range(envelope, j, 1, 2)}")
     return "\n".join(lines)
 
 
-def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int) -> dict:
+def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int, envelope=None) -> dict:
     finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
     bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
                   complete=m.reference.band.complete,
@@ -202,13 +214,16 @@ def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, ru
                   white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
                   band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.variance),
                   anisotropy_db=finite(m.ring.anisotropy_db), anisotropy_db_se=finite(m.anisotropy_db_se),
-                  white_anisotropy_db=finite(m.reference.anisotropy_db)) for m in measured]
+                  white_anisotropy_db=finite(m.reference.anisotropy_db),
+                  **({} if envelope is None else dict(white_radial_mean_5_95=envelope[j, 0].tolist(),
+                                                      white_anisotropy_db_5_95=envelope[j, 1].tolist())))
+             for j, m in enumerate(measured)]
     return dict(mesh=mesh_name, vertices=len(basis.mesh.vertices), triangles=len(basis.mesh.faces),
                 area=basis.mesh.area, modes=len(basis.eigenvalues), band_width=width, N=n_samples, K=runs_k,
                 files=list(files), bands=bands)
 
 
-def figure(measured, title: str):
+def figure(measured, title: str, envelope=None):
     import numpy as np
 
     import matplotlib
@@ -219,7 +234,13 @@ def figure(measured, title: str):
     centre = np.array([m.reference.band.low + m.reference.band.width / 2 for m in measured])
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     sd = np.array([m.reference.mean_sd for m in measured])
-    top.fill_between(centre, 1 - sd, 1 + sd, color="0.85", step="mid", label="white noise: 1 +- SD")
+    width = measured[0].reference.band.width
+    shade = dict(width=width, color="0.85", label="white noise: 5-95% of measurements")
+    if envelope is None:
+        top.bar(centre, 2 * sd, bottom=1 - sd, **dict(shade, label="white noise: 1 +- SD"))
+    else:
+        top.bar(centre, envelope[:, 0, 1] - envelope[:, 0, 0], bottom=envelope[:, 0, 0], **shade)
+        bottom.bar(centre, envelope[:, 1, 1] - envelope[:, 1, 0], bottom=envelope[:, 1, 0], **shade)
     top.axhline(1.0, color="k", lw=1)
     top.errorbar(centre, [m.ring.mean for m in measured], yerr=[m.ring.mean_se for m in measured], fmt="o",
                  ms=4, color="tab:blue", label="measured +- jackknife SE")
@@ -237,14 +258,14 @@ def figure(measured, title: str):
     return fig
 
 
-def _plot(measured, out: str, title: str) -> None:
+def _plot(measured, out: str, title: str, envelope=None) -> None:
     from whitenoise_io import output_directory, save_figure_atomic
 
     target = Path(out)
     if target.suffix.lower() in (".png", ".pdf"):  # "--plot bands.png" means the stem bands
         target = target.with_suffix("")
     output_directory(str(target.parent) if str(target.parent) else ".")
-    fig = figure(measured, title)
+    fig = figure(measured, title, envelope)
     for suffix in (".png", ".pdf"):
         print(f"wrote {save_figure_atomic(fig, target.with_name(target.name + suffix))}", file=sys.stderr)
 
@@ -272,12 +293,18 @@ def run(args) -> int:
     band_list = bands(basis, width, next_frequency)
     measured = measure_bands(periodograms(basis, triangles, barycentric), n_samples, band_list,
                              reference(basis, band_list, n_samples, runs_k))
+    envelope = None
+    if args.envelope is not None:
+        from numeric.surface import white_envelope
+
+        envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed)
     if args.json:
-        print(json.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k), indent=1))
+        print(json.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),
+                         indent=1))
     else:
-        print(_table(args.mesh, basis, measured, n_samples, runs_k))
+        print(_table(args.mesh, basis, measured, n_samples, runs_k, envelope))
     if args.plot:
-        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}")
+        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}", envelope)
     return EXIT_OK
 
 
