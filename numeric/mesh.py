@@ -187,7 +187,7 @@ def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
 
     The P_i of one eigenspace (so a band's anisotropy, not its radial mean) depend on
     that rotation.  Diagonalizing a fixed generic weight on the vertices inside the
-    eigenspace (seeded numbers by vertex index, stream (12, 2): a weight made of the
+    eigenspace (seeded numbers by vertex index, stream (12, 2, vertices): a weight made of the
     coordinates would share the mesh's symmetries and leave the rotation free) makes
     the basis a function of the mesh file alone, the same for any --modes, start vector
     or BLAS; the sign of each vector is fixed by a second weight.
@@ -196,7 +196,7 @@ def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
 
     from .streams import stream
 
-    weight, sign_weight = stream(0, 12, 2).random((2, values.shape[0]))
+    weight, sign_weight = stream(0, 12, 2, values.shape[0]).random((2, values.shape[0]))
     values = values.copy()
     start = 0
     while start < len(eigenvalues):
@@ -244,7 +244,7 @@ def _lowest_pairs(stiffness, mass, k: int, sigma: float, solve):
     Lanczos can miss a copy of a multiple eigenvalue (seen here on an icosphere, whose
     degree-6 eigenspaces have multiplicity up to 5); the inertia count below the
     largest one found tells, and the solve is repeated with room for the missing ones.
-    The start vector is seeded (stream (12, 3)) so that a run repeats exactly.
+    The start vector is seeded (stream (12, 3, vertices)) so that a run repeats exactly.
     """
     import scipy.sparse.linalg as sla
 
@@ -252,7 +252,7 @@ def _lowest_pairs(stiffness, mass, k: int, sigma: float, solve):
 
     n = stiffness.shape[0]
     inverse = sla.LinearOperator(stiffness.shape, matvec=solve, dtype=np.float64)
-    start = stream(0, 12, 3).standard_normal(n)
+    start = stream(0, 12, 3, n).standard_normal(n)
     asked = k
     for _ in range(MAX_ATTEMPTS):
         asked = min(asked, n - 2)

@@ -6,8 +6,8 @@ and key that reproduce it and two purposes never share a stream.  Keys in use:
 figure; (3, N, block) sphere blocks; (4, N, K) sphere degree rings; (5, N, tag) torus
 point sets; (12, 0, N, K) surface white-noise point sets (``surface-rings --generate``);
 (12, 1, N, block) and (12, 4, N, block) surface Monte Carlo blocks (modes, bands);
-(12, 2) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces;
-(12, 3) the start vector of the mesh eigen-solve; (12, 5, N, K, block) the white-noise envelope.
+(12, 2, vertices) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces;
+(12, 3, vertices) the start vector of the mesh eigen-solve; (12, 5, N, K, block) the white-noise envelope.
 """
 
 from __future__ import annotations

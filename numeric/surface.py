@@ -34,7 +34,7 @@ from .mesh import Eigenbasis, area_uniform, interpolate, one_blas_thread
 from .rings import Ring, expected_unbiased_variance
 from .streams import stream
 
-STREAM_TAG = 12  # spawn keys (12, 0, N, K) generated point sets; (12, 1, N, block) the Monte Carlo check
+STREAM_TAG = 12  # every surface stream starts with it; the keys are listed in numeric/streams.py
 QUADRATIC = tuple(combinations_with_replacement(range(3), 2))  # lambda_a lambda_b, a <= b: six monomials
 
 

@@ -120,19 +120,22 @@ def test_icosphere_eigenvalues_approach_l_l_plus_1_with_multiplicities_3_and_5(s
 
 
 def test_icosphere_kappas_approach_9_5_and_15_7(sphere_bases):
-    """kappa of every unit function of degree 1 or 2 on S^2 is the same (so any rotation eigsh returns will do);
-    the rotation-invariant sum_ij E f_i^2 f_j^2 over the eigenspace is compared too."""
-    errors = []
+    """Every unit function of degree 1 or 2 on S^2 has the same kappa, so each mode is compared whatever
+    rotation of its eigenspace the mesh gives (on the mesh kappa varies slightly with the direction, so
+    these errors shrink but not at a clean rate); the eigenspace's mean kappa against the mean over m of
+    kappa_lm, and the rotation-invariant sum_ij E f_i^2 f_j^2 against the sphere's, converge at second order."""
+    per_mode, invariant = [], []
     for s, basis in sphere_bases.items():
         c = fourth_moments(basis)
         k = np.diag(c)
-        sphere = {l: [kappa_lm(l, m) for m in range(-l, l + 1)] for l in (1, 2)}
-        invariant = {l: sum(cross_fourth_moment(l, a, b) for a in range(-l, l + 1) for b in range(-l, l + 1))
-                     for l in (1, 2)}
-        errors.append(max(np.abs(k[:3] - 1.8).max(), np.abs(k[3:8] - 15 / 7).max(),
-                          abs(k[:3].mean() - float(sum(sphere[1]) / 3)), abs(k[3:8].mean() - float(sum(sphere[2]) / 5)),
-                          abs(c[:3, :3].sum() - float(invariant[1])) / 9, abs(c[3:8, 3:8].sum() - float(invariant[2])) / 25))
-    assert errors[0] > 3 * errors[1] > 9 * errors[2] and errors[2] < 5e-5
+        per_mode.append(max(np.abs(k[:3] - 1.8).max(), np.abs(k[3:8] - 15 / 7).max()))
+        sphere_mean = {l: float(sum(kappa_lm(l, m) for m in range(-l, l + 1)) / (2 * l + 1)) for l in (1, 2)}
+        sphere_sum = {l: float(sum(cross_fourth_moment(l, a, b) for a in range(-l, l + 1) for b in range(-l, l + 1)))
+                      for l in (1, 2)}
+        invariant.append(max(abs(k[:3].mean() - sphere_mean[1]), abs(k[3:8].mean() - sphere_mean[2]),
+                             abs(c[:3, :3].sum() / sphere_sum[1] - 1), abs(c[3:8, 3:8].sum() / sphere_sum[2] - 1)))
+    assert per_mode[0] > per_mode[1] > per_mode[2] and per_mode[2] < 5e-5
+    assert invariant[0] > 3 * invariant[1] > 9 * invariant[2] and invariant[2] < 5e-6
 
 
 def test_icosphere_band_variance_approaches_the_spheres_degree_ring(sphere_bases):
