@@ -68,7 +68,8 @@ def add_parser(subparsers) -> None:
                    help="points per generated set (default 256)")
     p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
                    help="generated sets (default 10)")
-    p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+    p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
+                   help="seed of --generate, --envelope and --check (default 0)")
     p.add_argument("--envelope", metavar="R", type=_argument("envelope", int, "an integer", _at_least_one("envelope")),
                    help="also simulate R white-noise measurements of the same N and K on the mesh and show the 5-95%% "
                         "range of each band's radial mean and anisotropy (dB)")
