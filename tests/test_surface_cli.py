@@ -132,3 +132,17 @@ def test_check_passes_on_a_mesh_and_fails_with_wrong_kappas(sphere_dir, capsys, 
     monkeypatch.setattr(numeric.surface_checks, "kappas", lambda basis: np.full(len(basis.eigenvalues), 3.0))
     assert main(["surface-rings", mesh, "--modes", "6", "--check", "8000"]) == 1
     assert "REJECTED Var P" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".ply", ".off", ".stl"])
+def test_the_four_formats_read_the_same_mesh(tmp_path, suffix):
+    from numeric.mesh import eigenbasis
+    from whitenoise_verify.surface_files import read_mesh
+
+    made = trimesh.creation.icosphere(subdivisions=2)
+    made.export(tmp_path / f"sphere{suffix}")
+    mesh = read_mesh(str(tmp_path / f"sphere{suffix}"))  # STL stores corners: they must be merged back
+    assert (len(mesh.vertices), len(mesh.faces)) == (162, 320)
+    assert mesh.area == pytest.approx(made.area, rel=1e-6)
+    np.testing.assert_allclose(eigenbasis(mesh, 8).eigenvalues, eigenbasis(check_mesh(made.vertices, made.faces), 8)
+                               .eigenvalues, rtol=1e-6)
