@@ -6,7 +6,11 @@ and key that reproduce it and two purposes never share a stream.  Keys in use:
 figure; (3, N, block) sphere blocks; (4, N, K) sphere degree rings; (5, N, tag) torus
 point sets; tag 10, point sets from users (issue 10): (10, 0, N, K) the white-noise
 anisotropy band of ``torus-rings --plot``, (10, 1, N, tag) ``sphere-rings --generate``,
-(10, 2, N, K) the band of ``sphere-rings --plot``, (10, 3, ...) the tests' own sets.
+(10, 2, N, K) the band of ``sphere-rings --plot``, (10, 3, ...) the tests' own sets;
+tag 12, surfaces (issue 12): (12, 0, N, K) surface white-noise point sets (``surface-rings --generate``);
+(12, 1, N, block) and (12, 4, N, block) surface Monte Carlo blocks (modes, bands);
+(12, 2, vertices) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces;
+(12, 3, vertices) the start vector of the mesh eigen-solve; (12, 5, N, K, block) the white-noise envelope.
 """
 
 from __future__ import annotations

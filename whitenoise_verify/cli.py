@@ -20,7 +20,7 @@ from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
 from .outputs import OutputError
 
-COMMAND_MODULES: tuple[str, ...] = ("rings_command",)
+COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command")
 """Commands that live in their own module (``whitenoise_verify.<name>``), each with
 ``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
 
@@ -157,9 +157,9 @@ def _finite(text: str) -> float:
 
 
 def run_bench(repeat: int) -> int:
-    from .bench import kernel_throughput, peak_memory, symbolic_cold_run
+    from .bench import kernel_throughput, peak_memory, surface_bench, symbolic_cold_run
 
-    for line in kernel_throughput() + peak_memory():
+    for line in kernel_throughput() + peak_memory() + surface_bench():
         print(line, flush=True)
     times = symbolic_cold_run(repeat)
     best, median = min(times), sorted(times)[len(times) // 2]
