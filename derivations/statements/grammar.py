@@ -1,0 +1,146 @@
+"""Reading a user's statement: a small LALR grammar, plain text and LaTeX spellings alike.
+
+Nothing here evaluates text.  The text is bounded (length, nesting) and checked for
+balanced delimiters before lark sees it; lark turns it into a parse tree of tokens,
+and ``vocabulary`` builds SymPy objects from that tree through a whitelist of names.
+
+The grammar reads both spellings of the same vocabulary: ``sinc(pi*omega)^2`` and
+``\\mathrm{sinc}^2(\\pi\\omega)``, ``E[P^2]`` and ``\\mathbb{E}\\left[P^2(\\omega)\\right]``,
+``(N-1)/N`` and ``\\frac{N-1}{N}``.  SymPy's own LaTeX parser (lark backend, SymPy 1.14)
+was tried first and is not used: it has no ``\\pi``, no ``\\left[``, rejects
+``(N-1) f(x)``, and returns unresolved ambiguity trees for ``\\sin(x)^2`` and ``f(x)``.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import lark
+
+from ..errors import InvalidArgument
+
+MAX_LENGTH = 1000  # characters: the document's longest statement is under 200
+MAX_DEPTH = 30  # nested (), [], {}: enough for any formula a person writes
+MAX_NUMBER_DIGITS = 30
+
+GRAMMAR = r"""
+start: sum EQUALS sum
+
+?sum: term
+    | sum PLUS term     -> add
+    | sum MINUS term    -> sub
+?term: signed
+    | term MUL signed   -> mul
+    | term DIV signed   -> div
+    | term power        -> mul
+?signed: power
+    | MINUS signed      -> neg
+    | PLUS signed       -> pos
+?power: atom
+    | atom POW signed   -> pow
+?atom: NUMBER           -> number
+    | NAME              -> name
+    | LPAR sum RPAR     -> group
+    | LBRACE sum RBRACE -> group
+    | FRAC LBRACE sum RBRACE LBRACE sum RBRACE -> frac
+    | FUNC LPAR sum RPAR              -> call
+    | FUNC LBRACE sum RBRACE          -> call
+    | FUNC POW atom LPAR sum RPAR     -> call_power
+    | EXPECT LBRACK moment RBRACK     -> expect
+    | VAR LBRACK moment RBRACK        -> variance
+    | VAR LPAR moment RPAR            -> variance
+    | VAR moment                      -> variance
+    | PARTIAL LPAR sum RPAR           -> partial
+    | PARTIAL POW atom                -> partial
+
+moment: P
+    | P frequency
+    | P POW atom
+    | P frequency POW atom
+    | P POW atom frequency
+frequency: LPAR NAME RPAR
+    | LPAR NAME COMMA NAME RPAR
+
+EQUALS: "="
+PLUS: "+"
+MINUS: "-"
+POW.3: /\^|\*\*/
+MUL.2: /\*|\\cdot(?![A-Za-z])|\\times(?![A-Za-z])/
+DIV: "/"
+COMMA: ","
+LPAR.2: /\\left\s*\(|\\bigl\s*\(|\(/
+RPAR.2: /\\right\s*\)|\\bigr\s*\)|\)/
+LBRACK.2: /\\left\s*\[|\[/
+RBRACK.2: /\\right\s*\]|\]/
+LBRACE: "{"
+RBRACE: "}"
+NUMBER: /\d+(\.\d*)?|\.\d+/
+FRAC.3: /\\[dt]?frac(?![A-Za-z])/
+FUNC.3: /(\\(operatorname|mathrm|text|mathit)\{(sinc|sin|cos|exp|sqrt|log)\}|\\log_\{?10\}?|\\(sin|cos|exp|sqrt|log|ln)|sinc|sin|cos|exp|sqrt|log10|log|ln)(?![A-Za-z0-9_])/
+EXPECT.3: /(\\(mathbb|mathrm|operatorname|mathsf)\{E\}|E)(?![A-Za-z0-9_])/
+VAR.3: /(\\(operatorname|mathrm|text)\{Var\}|Var)(?![A-Za-z0-9_])/
+P.3: /P(?![A-Za-z0-9_])/
+PARTIAL.3: /[RS](_m|_\{m\})?(?![A-Za-z0-9_])/
+NAME: /\\?[A-Za-z][A-Za-z0-9]*(_(\{\\?[A-Za-z0-9]+\}|\\?[A-Za-z0-9]+))?/
+
+%ignore /\s+/
+%ignore /\\[,;:! ]/
+"""
+
+_OPEN, _CLOSE = "([{", ")]}"
+
+
+@cache
+def parser() -> lark.Lark:
+    return lark.Lark(GRAMMAR, parser="lalr", lexer="basic", maybe_placeholders=False)
+
+
+def check_bounds(text: object) -> str:
+    """Refuse, before any parsing, what is not a short string with balanced, shallow delimiters."""
+    if not isinstance(text, str):
+        raise InvalidArgument(f"statement={text!r} must be a string")
+    if len(text) > MAX_LENGTH:
+        raise InvalidArgument(f"statement of {len(text)} characters is too long; at most {MAX_LENGTH} are read")
+    stack: list[tuple[str, int]] = []
+    for column, char in enumerate(text, start=1):
+        if char in _OPEN:
+            stack.append((char, column))
+            if len(stack) > MAX_DEPTH:
+                raise InvalidArgument(f"statement nests brackets deeper than {MAX_DEPTH} (column {column})")
+        elif char in _CLOSE:
+            if not stack:
+                raise InvalidArgument(f"unbalanced brace: {char!r} at column {column} closes nothing")
+            opened, at = stack.pop()
+            if _OPEN.index(opened) != _CLOSE.index(char):
+                raise InvalidArgument(f"unbalanced brace: {opened!r} at column {at} is closed by {char!r} "
+                                      f"at column {column}")
+    if stack:
+        opened, at = stack[-1]
+        raise InvalidArgument(f"unbalanced brace: {opened!r} at column {at} is never closed")
+    equals = text.count("=")
+    if equals != 1:
+        what = "no '='" if equals == 0 else f"{equals} '=' signs"
+        raise InvalidArgument(f"statement {_short(text)} has {what}; write one equation LEFT = RIGHT")
+    return text
+
+
+def _short(text: str, width: int = 60) -> str:
+    return repr(text if len(text) <= width else text[: width - 3] + "...")
+
+
+def parse_tree(text: str) -> lark.Tree:
+    """The parse tree of a bounded statement; a one-line InvalidArgument on anything unreadable."""
+    check_bounds(text)
+    try:
+        return parser().parse(text)
+    except lark.exceptions.UnexpectedCharacters as error:
+        raise InvalidArgument(f"cannot read the statement at column {error.column}: "
+                              f"unexpected character {text[error.pos_in_stream]!r}") from None
+    except lark.exceptions.UnexpectedEOF:
+        raise InvalidArgument("the statement ends too early") from None
+    except lark.exceptions.UnexpectedToken as error:
+        token = error.token
+        if token.type == "$END":
+            raise InvalidArgument("the statement ends too early") from None
+        raise InvalidArgument(f"cannot read the statement at column {token.column}: "
+                              f"unexpected {str(token)!r}") from None
