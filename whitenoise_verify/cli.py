@@ -14,6 +14,7 @@ import textwrap
 
 from derivations.errors import InvalidArgument
 
+from . import check_command
 from .outputs import OutputError
 
 EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
@@ -290,6 +291,7 @@ def parser() -> argparse.ArgumentParser:
     rings.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
                        help="generated sets (default 10)")
     rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
+    check_command.add_parser(sub)
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3,
                        help="runs to time (default 3)")
@@ -318,6 +320,7 @@ _COMMANDS = {
     "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
     "torus-rings": _run_torus_rings,
     "bench": lambda a: run_bench(a.repeat),
+    "check": check_command.run,
     None: lambda a: run_everything(),
 }
 

@@ -197,7 +197,7 @@ class _ToSymPy(Transformer_NonRecursive):
         if name in _EVERYWHERE:
             return _EVERYWHERE[name]
         if self.context.torus and name in _ONE_D:
-            hint = "; on the torus the frequencies are w1, w2" if name == "omega" else " on the torus"
+            hint = "; on the torus the frequencies are w1, w2" if name == "omega" else ""
             raise InvalidArgument(f"{spelling} is a 1D quantity, not defined with --torus{hint}")
         if not self.context.torus and name in _TORUS:
             raise InvalidArgument(f"{spelling} is a torus frequency: add --torus (the 1D frequency is omega)")
@@ -245,7 +245,13 @@ def statement_of(text: str, context: Context) -> sp.Eq:
         hint = " (cos-cos is a torus basis: add --torus)" if context.basis == "cos-cos" else ""
         raise InvalidArgument(f"basis={context.basis!r} is not a basis of the 1D statements; allowed: "
                               f"{', '.join(map(repr, BASIS_SYMBOLS))}{hint}")
-    equation = _ToSymPy(context).transform(parse_tree(text))
+    tree = parse_tree(text)
+    try:
+        equation = _ToSymPy(context).transform(tree)
+    except lark.exceptions.VisitError as error:  # lark wraps what a node raised
+        if isinstance(error.orig_exc, InvalidArgument):
+            raise error.orig_exc from None
+        raise
     if any(side.has(sp.zoo, sp.nan, sp.oo, -sp.oo) for side in equation.args):
         raise InvalidArgument("the statement has an undefined or infinite term (a division by zero?)")
     return equation
