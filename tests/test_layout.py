@@ -22,8 +22,18 @@ def _imported_modules(path: Path) -> set[str]:
 def test_derivations_source_imports_only_sympy_and_the_standard_library():
     assert "numpy" not in sys.stdlib_module_names
     allowed = {"sympy", "mpmath", "__future__"} | set(sys.stdlib_module_names)
+    statements = ROOT / "derivations" / "statements"  # users' statements: read by a lark grammar
     for path in (ROOT / "derivations").rglob("*.py"):
-        assert _imported_modules(path) <= allowed, path
+        extra = {"lark"} if statements in path.parents else set()
+        assert _imported_modules(path) <= allowed | extra, path
+
+
+def test_only_the_statement_reader_imports_lark_and_the_claims_do_not_need_it():
+    users = {p.relative_to(ROOT).as_posix() for p in (ROOT / "derivations").rglob("*.py") if "lark" in _imported_modules(p)}
+    assert users and all(u.startswith("derivations/statements/") for u in users)
+    code = "import sys, derivations; derivations.claims(); print('lark' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
+    assert out.strip() == "False"
 
 
 def test_importing_derivations_does_not_load_numeric_or_numpy():

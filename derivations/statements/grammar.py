@@ -76,9 +76,9 @@ LBRACE: "{"
 RBRACE: "}"
 NUMBER: /\d+(\.\d*)?|\.\d+/
 FRAC.3: /\\[dt]?frac(?![A-Za-z])/
-FUNC.3: /(\\(operatorname|mathrm|text|mathit)\{(sinc|sin|cos|exp|sqrt|log)\}|\\log_\{?10\}?|\\(sin|cos|exp|sqrt|log|ln)|sinc|sin|cos|exp|sqrt|log10|log|ln)(?![A-Za-z0-9_])/
-EXPECT.3: /(\\(mathbb|mathrm|operatorname|mathsf)\{E\}|E)(?![A-Za-z0-9_])/
-VAR.3: /(\\(operatorname|mathrm|text)\{Var\}|Var)(?![A-Za-z0-9_])/
+FUNC.3: /\\(operatorname|mathrm|text|mathit)\{(sinc|sin|cos|exp|sqrt|log)\}|(\\log_\{?10\}?|\\(sin|cos|exp|sqrt|log|ln)|sinc|sin|cos|exp|sqrt|log10|log|ln)(?![A-Za-z0-9_])/
+EXPECT.3: /\\(mathbb|mathrm|operatorname|mathsf)\{E\}|E(?![A-Za-z0-9_])/
+VAR.3: /\\(operatorname|mathrm|text)\{Var\}|Var(?![A-Za-z0-9_])/
 P.3: /P(?![A-Za-z0-9_])/
 PARTIAL.3: /[RS](_m|_\{m\})?(?![A-Za-z0-9_])/
 NAME: /\\?[A-Za-z][A-Za-z0-9]*(_(\{\\?[A-Za-z0-9]+\}|\\?[A-Za-z0-9]+))?/
