@@ -144,3 +144,78 @@ def test_a_user_claim_is_a_claim_of_the_suite():
     assert check(claim).verdict == EXACT
     # a negative control: the same statement with the wrong sign is not exact
     assert check(user_claim("E[P] = 1 - (N-1)*sinc(pi*omega)^2", "complex")).verdict != EXACT
+
+
+# --- reading back what the suite prints, plain text and LaTeX: two routes to the same statement ---
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from derivations.latex import DocumentPrinter  # noqa: E402
+
+_LEAVES = st.sampled_from([N, K, omega, sp.pi, n, sp.Integer(2), sp.Integer(-3), sp.Rational(1, 4),
+                           E_P(COMPLEX), E_P2(COMPLEX), Var_P(COMPLEX), R_m(n - 1), R_m(N), DELTA_R,
+                           A_r(COMPLEX, K), A_r(COMPLEX, 10)])
+_UNARY = [sp.sinc, sp.sin, sp.cos, sp.exp, sp.sqrt, lambda a: -a, lambda a: a**2, lambda a: 1 / a]
+_BINARY = [lambda a, b: a + b, lambda a, b: a - b, lambda a, b: a * b, lambda a, b: a / b]
+
+
+def _expressions():
+    return st.recursive(
+        _LEAVES,
+        lambda inner: st.one_of(
+            st.tuples(st.sampled_from(_UNARY), inner).map(lambda t: t[0](t[1])),
+            st.tuples(st.sampled_from(_BINARY), inner, inner).map(lambda t: t[0](t[1], t[2])),
+        ),
+        max_leaves=6,
+    ).filter(lambda e: not e.has(sp.zoo, sp.nan) and e.is_number is not True)
+
+
+def _same(a, b) -> bool:
+    return a == b or sp.simplify(a - b) == 0
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(_expressions(), _expressions())
+def test_plain_text_the_suite_prints_reads_back(lhs, rhs):
+    statement = sp.Eq(lhs, rhs, evaluate=False)
+    read = statement_of(as_text(statement), COMPLEX_BASIS)
+    assert _same(read.lhs, lhs) and _same(read.rhs, rhs), as_text(statement)
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(_expressions(), _expressions())
+def test_latex_the_suite_prints_reads_back(lhs, rhs):
+    printer = DocumentPrinter()
+    text = f"{printer.doprint(lhs)} = {printer.doprint(rhs)}"
+    read = statement_of(text, COMPLEX_BASIS)
+    assert _same(read.lhs, lhs) and _same(read.rhs, rhs), text
+
+
+def test_the_document_claims_in_the_vocabulary_read_back_from_their_latex():
+    from derivations.claims import claims
+
+    printer, read = DocumentPrinter(), 0
+    for claim in claims():
+        if claim.id in ("eq7", "eq8", "eq11", "eq12", "eq18", "eq19", "runs_K10_real", "runs_K10_complex_dB",
+                        "runs_inverse_K_complex", "base_R1_real", "eq16_mean"):
+            basis = "real" if REAL in claim.statement.atoms(sp.Symbol) else "complex"
+            text = f"{printer.doprint(claim.statement.lhs)} = {printer.doprint(claim.statement.rhs)}"
+            assert statement_of(text, Context(basis)) == claim.statement, claim.id
+            read += 1
+    assert read == 11
+    with pytest.raises(InvalidArgument, match="marks the real basis"):
+        statement_of(r"\mathbb{E}\left[P(\omega)\right]^{\mathrm{r}} = 1", COMPLEX_BASIS)
+
+
+@pytest.mark.parametrize("latex", [
+    r"\frac{3}{2N}", r"2 - \frac{3}{2 N}", r"\left(1 + N\right) \cdot 2", r"\sqrt{N}", r"\frac{N-1}{N}",
+    r"2^{-1} \cdot N^{3}", r"\sin^{2}(K \omega)", r"\exp(-N)", r"\frac{\cos(\omega)}{K n}", r"(N-1)(N-2)",
+])
+def test_latex_reads_as_sympys_own_latex_parser_reads_it(latex):
+    """An independent reading: SymPy's LaTeX parser (lark backend) on what both grammars cover."""
+    from sympy.parsing.latex import parse_latex
+
+    theirs = parse_latex(f"y = {latex}", backend="lark").rhs
+    names = {s: {"N": N, "K": K, "n": n, "omega": omega}[s.name] for s in theirs.free_symbols}
+    ours = statement_of(f"E[P] = {latex}", COMPLEX_BASIS).rhs
+    assert sp.simplify(theirs.subs(names) - ours) == 0

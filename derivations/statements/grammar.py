@@ -13,6 +13,7 @@ was tried first and is not used: it has no ``\\pi``, no ``\\left[``, rejects
 
 from __future__ import annotations
 
+import re
 from functools import cache
 
 import lark
@@ -46,6 +47,7 @@ start: sum EQUALS sum
     | FUNC LPAR sum RPAR              -> call
     | FUNC LBRACE sum RBRACE          -> call
     | FUNC POW atom LPAR sum RPAR     -> call_power
+    | FUNC POW atom LBRACE sum RBRACE -> call_power
     | EXPECT LBRACK moment RBRACK     -> expect
     | VAR LBRACK moment RBRACK        -> variance
     | VAR LPAR moment RPAR            -> variance
@@ -117,11 +119,21 @@ def check_bounds(text: object) -> str:
     if stack:
         opened, at = stack[-1]
         raise InvalidArgument(f"unbalanced brace: {opened!r} at column {at} is never closed")
-    equals = text.count("=")
-    if equals != 1:
-        what = "no '='" if equals == 0 else f"{equals} '=' signs"
-        raise InvalidArgument(f"statement {_short(text)} has {what}; write one equation LEFT = RIGHT")
     return text
+
+
+# The suite's own LaTeX (derivations.latex) marks a quantity's basis with ^{\mathrm{c}} (complex),
+# ^{\mathrm{r}} (real), ^{\mathrm{t}} (torus) and prints A_r^{\mathrm{c}}(K=10): fixed spellings,
+# rewritten before parsing so that what the suite prints reads back.
+_BASIS_MARK = re.compile(r"\^\{\\mathrm\{([crt])\}\}")
+_SUITE_ANISOTROPY = re.compile(r"A_r(?:\^\{\\mathrm\{([crt])\}\})?\(K=(K|[0-9]{1,9})\)")
+
+
+def suite_marks(text: str) -> tuple[str, set[str]]:
+    """The text without the suite's basis marks, and the marks found ('c', 'r', 't')."""
+    marks = set(_BASIS_MARK.findall(text)) | {m for m, _ in _SUITE_ANISOTROPY.findall(text) if m}
+    text = _SUITE_ANISOTROPY.sub(lambda m: f"A_{{{m.group(2)}}}", text)
+    return _BASIS_MARK.sub("", text), marks
 
 
 def _short(text: str, width: int = 60) -> str:
@@ -131,6 +143,10 @@ def _short(text: str, width: int = 60) -> str:
 def parse_tree(text: str) -> lark.Tree:
     """The parse tree of a bounded statement; a one-line InvalidArgument on anything unreadable."""
     check_bounds(text)
+    equals = text.count("=")
+    if equals != 1:
+        what = "no '='" if equals == 0 else f"{equals} '=' signs"
+        raise InvalidArgument(f"statement {_short(text)} has {what}; write one equation LEFT = RIGHT")
     try:
         return parser().parse(text)
     except lark.exceptions.UnexpectedCharacters as error:

@@ -20,7 +20,7 @@ from ..claims.notation import COMPLEX, REAL, A_r, E_P, E_P2, R_m, S_m, Var_P
 from ..errors import InvalidArgument
 from ..model import K, N, n, omega
 from ..torus import omega1, omega2
-from .grammar import MAX_NUMBER_DIGITS, parse_tree
+from .grammar import MAX_NUMBER_DIGITS, check_bounds, parse_tree, suite_marks
 
 DELTA_R, DELTA_S = sp.Symbol("Delta_R"), sp.Symbol("Delta_S")
 """The last step's residuals of R and of S (Eq. 6, 10, 16, 17): step_residual(basis, moment)."""
@@ -32,7 +32,7 @@ MAX_POWER_BITS = 40_000  # a numeric power larger than this many bits is refused
 _SPELLINGS = {  # spelling -> canonical name
     "N": "N", "n": "n", "K": "K",
     "omega": "omega", "w": "omega", r"\omega": "omega",
-    "pi": "pi", r"\pi": "pi",
+    "pi": "pi", r"\pi": "pi", "e": "e",
     "Delta_R": "Delta_R", r"\Delta_R": "Delta_R", r"\Delta_{R}": "Delta_R",
     "Delta_S": "Delta_S", r"\Delta_S": "Delta_S", r"\Delta_{S}": "Delta_S",
     **{f"{w}{sep}{i}": f"omega_{i}" for w in ("w", "omega", r"\omega") for i in (1, 2)
@@ -41,7 +41,7 @@ _SPELLINGS = {  # spelling -> canonical name
 }
 _ONE_D = {"omega": omega, "Delta_R": DELTA_R, "Delta_S": DELTA_S, "n": n}
 _TORUS = {"omega_1": omega1, "omega_2": omega2}
-_EVERYWHERE = {"N": N, "K": K, "pi": sp.pi}
+_EVERYWHERE = {"N": N, "K": K, "pi": sp.pi, "e": sp.E}
 _FUNCTIONS = {
     "sinc": sp.sinc, "sin": sp.sin, "cos": sp.cos, "exp": sp.exp, "sqrt": sp.sqrt,
     "log10": lambda a: sp.log(a, 10), "log": sp.log, "ln": sp.log,
@@ -49,7 +49,7 @@ _FUNCTIONS = {
 
 VOCABULARY = (
     "E[P], E[P^2], Var[P] (also E[P(omega)], \\mathbb{E}, \\operatorname{Var}), R(n), S(n) (R^n, S^n), "
-    "Delta_R, Delta_S, A_K (A_10, ...), N, n, K, omega (w, \\omega), w1, w2 (--torus), pi, "
+    "Delta_R, Delta_S, A_K (A_10, ...), N, n, K, omega (w, \\omega), w1, w2 (--torus), pi, e, "
     "sinc, sin, cos, exp, sqrt, log10, log, numbers, + - * / ^ ( ), \\frac, \\cdot, \\left( \\right)"
 )
 
@@ -236,6 +236,16 @@ def _check_count(argument: sp.Expr, head: str) -> sp.Expr:
     return argument
 
 
+def _check_marks(marks: set[str], context: Context) -> None:
+    """A basis mark copied from the suite's LaTeX must be the basis the statement is checked in."""
+    wanted = "t" if context.torus else context.basis[0]
+    wrong = marks - {wanted}
+    if wrong:
+        names = {"c": "complex", "r": "real", "t": "torus"}
+        raise InvalidArgument(f"the statement's ^{{\\mathrm{{{min(wrong)}}}}} marks the {names[min(wrong)]} basis, "
+                              f"but it is checked in the {context.basis} basis{' (torus)' if context.torus else ''}")
+
+
 def statement_of(text: str, context: Context) -> sp.Eq:
     """The user's text as an unevaluated SymPy equation of placeholders and symbols."""
     if context.torus and context.basis not in TORUS_BASIS_SYMBOLS:
@@ -245,6 +255,8 @@ def statement_of(text: str, context: Context) -> sp.Eq:
         hint = " (cos-cos is a torus basis: add --torus)" if context.basis == "cos-cos" else ""
         raise InvalidArgument(f"basis={context.basis!r} is not a basis of the 1D statements; allowed: "
                               f"{', '.join(map(repr, BASIS_SYMBOLS))}{hint}")
+    text, marks = suite_marks(check_bounds(text))
+    _check_marks(marks, context)
     tree = parse_tree(text)
     try:
         equation = _ToSymPy(context).transform(tree)
