@@ -117,6 +117,9 @@ def test_length_and_depth_are_bounded_before_parsing():
     with pytest.raises(InvalidArgument, match="deeper than"):
         statement_of(f"E[P] = ({deep})", COMPLEX_BASIS)
     assert MAX_LENGTH >= 200  # the document's longest statement fits
+    with pytest.raises(InvalidArgument, match="nests operations deeper than"):
+        statement_of("N^" * 300 + "N = 1", COMPLEX_BASIS)
+    assert statement_of(" + ".join(["N"] * 40) + " = 1", COMPLEX_BASIS).lhs == 40 * N
 
 
 def test_reading_never_evaluates_text(monkeypatch):

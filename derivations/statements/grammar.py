@@ -23,6 +23,7 @@ from ..errors import InvalidArgument
 MAX_LENGTH = 1000  # characters: the document's longest statement is under 200
 MAX_DEPTH = 30  # nested (), [], {}: enough for any formula a person writes
 MAX_NUMBER_DIGITS = 30
+MAX_TREE_DEPTH = 100  # operations nested in operations: bounds the SymPy object built from the tree
 
 GRAMMAR = r"""
 start: sum EQUALS sum
@@ -148,7 +149,7 @@ def parse_tree(text: str) -> lark.Tree:
         what = "no '='" if equals == 0 else f"{equals} '=' signs"
         raise InvalidArgument(f"statement {_short(text)} has {what}; write one equation LEFT = RIGHT")
     try:
-        return parser().parse(text)
+        tree = parser().parse(text)
     except lark.exceptions.UnexpectedCharacters as error:
         raise InvalidArgument(f"cannot read the statement at column {error.column}: "
                               f"unexpected character {text[error.pos_in_stream]!r}") from None
@@ -160,3 +161,16 @@ def parse_tree(text: str) -> lark.Tree:
             raise InvalidArgument("the statement ends too early") from None
         raise InvalidArgument(f"cannot read the statement at column {token.column}: "
                               f"unexpected {str(token)!r}") from None
+    if _depth(tree) > MAX_TREE_DEPTH:
+        raise InvalidArgument(f"statement nests operations deeper than {MAX_TREE_DEPTH}")
+    return tree
+
+
+def _depth(tree: lark.Tree) -> int:
+    """The parse tree's depth, found without recursion (the tree may be deep: that is what is checked)."""
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack.extend((child, depth + 1) for child in node.children if isinstance(child, lark.Tree))
+    return deepest
