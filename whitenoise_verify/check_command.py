@@ -16,7 +16,7 @@ import json
 import re
 import time
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from derivations.errors import InvalidArgument
@@ -112,7 +112,7 @@ def _spelling(text: str, latex: bool) -> str:
     return "LaTeX" if latex or text.lstrip().startswith("\\") else "plain text"
 
 
-def _check_basis(basis: object, torus: bool) -> str:
+def _check_basis(basis: object) -> str:
     if basis not in BASES:
         raise InvalidArgument(f"basis={basis!r} is not a basis; allowed: {', '.join(map(repr, BASES))} "
                               "(cos-cos with --torus)")
@@ -129,11 +129,9 @@ def _check_precision(precision: object) -> float | None:
 
 def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: float | None = None):
     """Read the statement (an InvalidArgument if it cannot be), as the Claim the checker takes."""
-    from dataclasses import replace
-
     from derivations.statements import user_claim
 
-    claim = user_claim(text, _check_basis(basis, torus), torus, id=id)
+    claim = user_claim(text, _check_basis(basis), torus, id=id)
     precision = _check_precision(precision)
     return claim if precision is None else replace(claim, precision=precision)
 
@@ -279,7 +277,7 @@ def run_file(args) -> int:
     if args.record:
         from .check_files import record
 
-        outcomes = [o.__class__(**{**o.__dict__, "expected": o.current()}) for o in outcomes]
+        outcomes = [replace(o, expected=o.current()) for o in outcomes]
         record(path, entries, outcomes)
     differ = [o for o in outcomes if o.changes()]
     if args.junit_xml:
