@@ -20,7 +20,7 @@ from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
 from .outputs import OutputError
 
-COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command")
+COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command", "check_command")
 """Commands that live in their own module (``whitenoise_verify.<name>``), each with
 ``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
 
