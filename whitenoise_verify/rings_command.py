@@ -17,8 +17,8 @@ import math
 import sys
 
 from derivations.errors import InvalidArgument
+from whitenoise_io.exits import EXIT_OK
 
-EXIT_OK = 0
 GENERATE_BYTES_PER_COORDINATE = 8 * 2  # the float64 array and its formatted text, one file at a time
 DEFAULT_LMAX, MAX_LMAX = 16, 64
 GENERATED_N, GENERATED_SETS = 256, 10

@@ -330,6 +330,10 @@ def bench_lines(modes: int = 200, major: int = 200, minor: int = 100) -> list[st
     import os
     import subprocess
 
+    from .surface_files import _require, require_surface_libraries
+
+    require_surface_libraries()  # without the extra: one line and exit 3, not the probe's traceback and exit 4
+    _require("trimesh")
     load = os.getloadavg()[0]  # the machine is shared: the figure means little without it
     probe = _BENCH_PROBE.format(modes=modes, major=major, minor=minor)
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
