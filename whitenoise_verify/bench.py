@@ -7,6 +7,8 @@ import sys
 import time
 from functools import cache
 
+from .surface_command import bench_lines as surface_bench  # noqa: F401 (issue 12: the surface eigen-solve goal)
+
 
 def symbolic_cold_run(repeat: int, cached: bool = True) -> list[float]:
     """Wall-clock seconds of a fresh interpreter running the symbolic check, ``repeat`` times.

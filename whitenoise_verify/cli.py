@@ -1,22 +1,30 @@
 """whitenoise-verify: check the white-noise radial mean / anisotropy derivation.
 
-Exit status: 0 when every check agrees with its recorded expectation, 1 when any
-differs, 2 on a usage error (one line on stderr).
+Exit status (whitenoise_io.exits): 0 every check as recorded, 1 a verdict or a Monte
+Carlo outcome differs, 2 a usage error, 3 the environment failed (disk full, out of
+memory, a tool missing), 4 a bug, 130 interrupted, 141 broken pipe, 143 terminated.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
-import textwrap
 
 from derivations.errors import InvalidArgument
+from whitenoise_io import exits
+from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
 from . import montecarlo_command
 from .outputs import OutputError
 
-EXIT_OK, EXIT_MISMATCH, EXIT_USAGE = 0, 1, 2
+COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command", "check_command")
+"""Commands that live in their own module (``whitenoise_verify.<name>``), each with
+``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
+
+SPHERE_L_MAX = 50  # `sphere l 0` takes about 2.6 s here at l = 50, 10.5 s at l = 80 (measured, /usr/bin/time)
+BENCH_REPEAT_MAX = 20  # each repeat is a cold symbolic run of about 8 s
 
 
 class UsageError(Exception):
@@ -28,39 +36,16 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _symbolic_table(rows) -> str:
-    widths = (max(len(r.id) for r in rows), max(len(r.equation) for r in rows), 22)
-    head = f"{'id':<{widths[0]}}  {'eq.':<{widths[1]}}  {'verdict':<{widths[2]}}  expected"
-    lines = [head, "-" * len(head)]
-    for r in rows:
-        mark = "ok" if r.matches else f"DIFFERS (recorded: {r.expected_verdict}, {r.expected_condition})"
-        lines.append(f"{r.id:<{widths[0]}}  {r.equation:<{widths[1]}}  {r.verdict:<{widths[2]}}  {mark}")
-    lines.append("")
-    wrap = lambda label, text: textwrap.fill(  # noqa: E731
-        text, width=100, initial_indent=f"  {label:<11}", subsequent_indent=" " * 13, break_long_words=False)
-    for r in rows:
-        lines.append(f"{r.id}  (Eq. {r.equation}, section {r.section}): {r.verdict}")
-        lines.append(wrap("document", r.statement))
-        if r.conditions:
-            lines.append(wrap("as said", r.conditions))
-        lines.append(wrap("rebuilt", r.rebuilt))
-        if r.threshold:
-            lines.append(wrap("threshold", r.threshold))
-        lines.append(wrap("reason", r.reason))
-        lines.append("")
-    return "\n".join(lines)
-
-
-def run_symbolic(as_json: bool) -> int:
+def run_symbolic(as_json: bool, verbose: bool = False) -> int:
     from derivations.report import rows
+
+    from . import symbolic_report
 
     table = rows()
     if as_json:
         print(json.dumps([r.as_json() for r in table], indent=2))
     else:
-        print(_symbolic_table(table))
-        bad = [r.id for r in table if not r.matches]
-        print(f"{len(table) - len(bad)} of {len(table)} verdicts as recorded" + (f"; differ: {', '.join(bad)}" if bad else ""))
+        print(symbolic_report.text(table, verbose=verbose))
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
 
 
@@ -77,11 +62,8 @@ def run_latex(directory: str, pdf: bool) -> int:
     print(f"wrote {tex} and {len(snippets)} snippets ({', '.join(list(snippets)[:3])}, ...) in {out}")
     if not pdf:
         return EXIT_OK
-    built, message = build_pdf(tex)
-    if built is None:
-        print(f"whitenoise-verify: {message}", file=sys.stderr)
-        return EXIT_MISMATCH
-    print(f"wrote {built}: {message}")
+    built, pages = build_pdf(tex)  # no TeX, or TeX failing: EnvironmentFailure, exit 3
+    print(f"wrote {built}: {pages}")
     return EXIT_OK
 
 
@@ -97,36 +79,6 @@ def run_plot(directory: str, seed: int) -> int:
     return EXIT_OK
 
 
-def run_torus_rings(files: list[str], basis: str, rings: int, generate: str | None, n_samples: int,
-                    sets: int, seed: int) -> int:
-    import numpy as np
-
-    from numeric.torus import measure_rings, read_points, white_noise_points, write_points
-
-    from .outputs import output_directory
-
-    if generate is not None:
-        out = output_directory(generate)
-        for i, points in enumerate(white_noise_points(seed, n_samples, sets, tag=1)):
-            write_points(out / f"points-{i:03d}.txt", points)
-        print(f"wrote {sets} white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
-        return EXIT_OK
-    point_sets = [read_points(path) for path in files]
-    sizes = {len(p) for p in point_sets}
-    if len(sizes) != 1:
-        raise InvalidArgument(f"point sets of different sizes {sorted(sizes)}: the K averaged sets must have one N")
-    n = sizes.pop()
-    stacked = np.stack(point_sets)
-    ring_list = tuple((float(r), 1.0) for r in range(1, rings + 1))
-    print(f"{len(files)} point sets of N = {n} on the torus, {basis} basis: radial mean and anisotropy per ring "
-          f"(white noise of the same N and K would give the 'white' column)")
-    for m in measure_rings(basis, n, len(files), 1, ring_list, points=stacked):
-        white = 10 * np.log10(m.expected_variance)
-        print(f"  {m.label}  ({m.size:3d} vectors)  radial mean {m.mean:8.4f}"
-              f"  anisotropy {m.anisotropy_db:8.3f} dB  white {white:8.3f} dB")
-    return EXIT_OK
-
-
 def run_sphere(l: int, m: int, n_samples: int) -> int:
     import sympy as sp
 
@@ -135,6 +87,7 @@ def run_sphere(l: int, m: int, n_samples: int) -> int:
     from derivations.sphere import check_degree_order, kappa_lm
 
     check_degree_order(l, m)
+    _check_degree_bound(l)
     k = kappa_lm(l, m)
     var = general_variance("real").subs(kappa, k)
     print(f"Y_{l},{m} on the sphere (uniform sampling): kappa = E Y^4 = {k} = {float(k):.12g}")
@@ -159,6 +112,13 @@ def run_torus(vector: list[str], basis: str, n_samples: int) -> int:
     return EXIT_OK
 
 
+def _check_degree_bound(l: int) -> int:
+    if l > SPHERE_L_MAX:
+        raise InvalidArgument(f"l={l} is above the bound l <= {SPHERE_L_MAX} of this command "
+                              f"(the exact kappa_lm takes about 3 s at l = {SPHERE_L_MAX} and grows fast: 10 s at l = 80)")
+    return l
+
+
 def _finite(text: str) -> float:
     try:
         value = float(text)
@@ -170,13 +130,11 @@ def _finite(text: str) -> float:
 
 
 def run_bench(repeat: int) -> int:
-    from .bench import campaign_figures, huge_run_memory, kernel_throughput, symbolic_figures
+    from .bench import campaign_figures, huge_run_memory, kernel_throughput, surface_bench, symbolic_figures
 
-    for figures in (kernel_throughput, campaign_figures, huge_run_memory):
+    for figures in (kernel_throughput, campaign_figures, huge_run_memory, surface_bench, lambda: symbolic_figures(repeat)):
         for line in figures():
             print(line, flush=True)
-    for line in symbolic_figures(repeat):
-        print(line, flush=True)
     return EXIT_OK
 
 
@@ -205,27 +163,43 @@ def _at_least_one(name: str):
     return check
 
 
+def _repeat_in_range(value: int) -> int:
+    if not 1 <= value <= BENCH_REPEAT_MAX:
+        raise InvalidArgument(f"repeat={value} must be from 1 to {BENCH_REPEAT_MAX} (each is a cold run of about 8 s)")
+    return value
+
+
 def _check_seed(value: int) -> int:
     from numeric.validation import check_seed
     return check_seed(value)
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="whitenoise-verify", description=__doc__.splitlines()[0])
+    p = _Parser(prog="whitenoise-verify", description=__doc__.splitlines()[0],
+                epilog="Without a command: the symbolic check and the Monte Carlo campaign, as a short report. "
+                       "Exit status: 0 all as recorded, 1 a verdict or check differs, 2 usage error, "
+                       "3 environment failed (disk full, out of memory, tool missing), 4 bug, "
+                       "130 interrupted, 141 broken pipe, 143 terminated.")
+    p.add_argument("--verbose", action="store_true",
+                   help="without a command: every claim's details and the full Monte Carlo tables")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
+    sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
+                     help="after the summary table, each claim's statement, rebuilt form and reason")
     montecarlo_command.add_parser(sub)
     tex = sub.add_parser("latex", help="write derivation.tex, one snippet per equation and the verdict table")
     tex.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
-    tex.add_argument("--pdf", action="store_true", help="also compile derivation.pdf with pdflatex or latexmk")
+    tex.add_argument("--pdf", action="store_true",
+                     help="also compile derivation.pdf with pdflatex or latexmk (exit 3 if neither works)")
     plot = sub.add_parser("plot", help="draw the radial mean, anisotropy and threshold figures (PNG and PDF)")
     plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
     sphere = sub.add_parser("sphere", help="kappa_lm and Var P of a real spherical harmonic, exactly")
-    sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v))
-    sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v))
+    sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v),
+                        help=f"degree, 1 <= l <= {SPHERE_L_MAX}")
+    sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v), help="order, |m| <= l")
     sphere.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
                         default=16, help="samples (default 16)")
     torus = sub.add_parser("torus", help="E[P], E[P^2] and Var P on the torus at a real frequency vector")
@@ -233,58 +207,82 @@ def parser() -> argparse.ArgumentParser:
     torus.add_argument("--basis", choices=("complex", "cos-cos", "cos-sin", "sin-cos", "sin-sin"), default="complex")
     torus.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
                        default=16, help="samples (default 16)")
-    rings = sub.add_parser("torus-rings", help="radial mean and anisotropy per ring of 2D point sets read from files")
-    rings.add_argument("files", nargs="*", help="point files, one 'x y' point per line; the sets are averaged (K)")
-    rings.add_argument("--basis", choices=("complex", "cos-cos"), default="complex", help="default complex")
-    rings.add_argument("--rings", type=_argument("rings", int, "an integer", _at_least_one("rings")), default=8,
-                       help="rings 1 <= |k| < 2, ..., up to this radius (default 8)")
-    rings.add_argument("--generate", metavar="DIR", help="instead, write white-noise point sets to DIR")
-    rings.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
-                       default=256, help="points per generated set (default 256)")
-    rings.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
-                       help="generated sets (default 10)")
-    rings.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0)
     bench = sub.add_parser("bench", help="measure the speed goals")
-    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _at_least_one("repeat")), default=3,
-                       help="runs to time (default 3)")
+    bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _repeat_in_range), default=3,
+                       help=f"runs to time, 1 to {BENCH_REPEAT_MAX} (default 3)")
+    for name in COMMAND_MODULES:
+        _register(sub, importlib.import_module(f"{__package__}.{name}"))
     return p
 
 
-def _run_torus_rings(args) -> int:
-    if not args.files and args.generate is None:
-        raise InvalidArgument("torus-rings needs point files, or --generate DIR")
-    return run_torus_rings(args.files, args.basis, args.rings, args.generate, args.n_samples, args.sets, args.seed)
+_MODULE_RUNNERS: dict[str, object] = {}
 
 
-def run_everything() -> int:
-    symbolic = run_symbolic(as_json=False)
+def _register(sub, module) -> None:
+    """Let ``module`` add its subcommand(s), and remember its ``run`` for each name it added."""
+    before = set(sub.choices)
+    module.add_parser(sub)
+    for name in set(sub.choices) - before:
+        _MODULE_RUNNERS[name] = module.run
+
+
+def _montecarlo_text(result, verbose: bool) -> str:
+    """The Monte Carlo report: a summary by group by default, every check with ``verbose``."""
+    from . import montecarlo_report
+
+    return montecarlo_report.text(result, verbose=verbose)
+
+
+def _montecarlo_verdict(result) -> str:
+    bad = [c for c in result.checks if not c.ok]
+    line = (f"{len(result.checks) - len(bad)} of {len(result.checks)} checks as expected "
+            f"(seed {result.seed}, --runs {result.base_runs})")
+    if bad:
+        shown = ", ".join(f"{c.label} ({c.basis}, N = {c.N})" for c in bad[:3])
+        line += f"; NOT as expected: {shown}" + (f" and {len(bad) - 3} more" if len(bad) > 3 else "")
+    return line
+
+
+def run_everything(verbose: bool = False) -> int:
+    """The main command: the verdicts' summary table, the Monte Carlo summary, a two-line verdict."""
+    from derivations.report import rows
+
+    from . import symbolic_report
+
+    table = rows()
+    print(symbolic_report.summary_table(table))
+    if verbose:
+        print("\n" + symbolic_report.details(table))
     print()
-    montecarlo = montecarlo_command.run_default()
-    return EXIT_OK if symbolic == montecarlo == EXIT_OK else EXIT_MISMATCH
+    result = montecarlo_command.campaign(0, montecarlo_command.DEFAULT_RUNS, montecarlo_command.default_workers())
+    print(_montecarlo_text(result, verbose))
+    print()
+    print(f"symbolic:    {symbolic_report.verdict_line(table)}")
+    print(f"Monte Carlo: {_montecarlo_verdict(result)}")
+    return EXIT_OK if all(r.matches for r in table) and result.ok else EXIT_MISMATCH
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False)),
     "montecarlo": montecarlo_command.run,
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),
     "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),
     "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
-    "torus-rings": _run_torus_rings,
     "bench": lambda a: run_bench(a.repeat),
-    None: lambda a: run_everything(),
+    None: lambda a: run_everything(a.verbose),
 }
+
+OWN_PACKAGES = ("derivations", "numeric", "whitenoise_io", "whitenoise_verify")
+
+
+def _dispatch(argv: list[str] | None) -> int:
+    args = parser().parse_args(argv)
+    run = _MODULE_RUNNERS.get(args.command) or _COMMANDS[args.command]
+    return run(args)
 
 
 def main(argv: list[str] | None = None) -> int:
-    try:
-        args = parser().parse_args(argv)
-        return _COMMANDS[args.command](args)
-    except (UsageError, OutputError, InvalidArgument) as error:
-        print(f"whitenoise-verify: error: {error}", file=sys.stderr)
-        return EXIT_USAGE
-    except OSError as error:  # a point file named on the command line that cannot be read
-        if error.filename is None:
-            raise
-        print(f"whitenoise-verify: error: {error.filename}: {error.strerror}", file=sys.stderr)
-        return EXIT_USAGE
+    """The command line; every ending becomes one of the exit codes of ``whitenoise_io.exits``."""
+    return exits.run_command(lambda: _dispatch(argv), prog="whitenoise-verify",
+                             usage_errors=(UsageError, OutputError, InvalidArgument), own_packages=OWN_PACKAGES)
