@@ -1,20 +1,21 @@
-"""The README stays in step with the code: its verdict table is the computed one."""
+"""The README stays in step with the code: its verdict table is the command's own output."""
 
-import re
 from pathlib import Path
 
-from derivations import check, claims
+from derivations.report import rows
+from whitenoise_verify import symbolic_report
 
 README = (Path(__file__).resolve().parent.parent / "README.md").read_text()
 
 
-def test_readme_table_has_every_claim_with_its_verdict_and_condition():
-    table = {m.group(1): (m.group(2).strip(), m.group(3).strip())
-             for m in re.finditer(r"^\| `([^`]+)` \| [^|]+ \| ([^|]+) \| ([^|]+) \|", README, re.M)}
-    for claim in claims():
-        verdict = check(claim)
-        condition = verdict.holds_on.replace("|", "\\|") if verdict.holds_exactly_on else "—"
-        assert table.get(claim.id) == (verdict.verdict, condition), claim.id
+def test_readme_verdict_table_is_what_symbolic_markdown_prints():
+    assert symbolic_report.markdown(rows()) in README
+
+
+def test_readme_table_has_every_claim_with_its_set():
+    table = symbolic_report.markdown(rows())
+    for row in rows():
+        assert f"| `{row.id}` |" in table and row.verdict in table
 
 
 def test_readme_has_the_two_quick_start_commands():

@@ -79,7 +79,7 @@ class Outcome:
         return self.holds_on_text or (self.holds_under[0] if self.holds_under else None)
 
     def current(self) -> dict:
-        out = {"expected_verdict": self.verdict, "expected_condition": self.holds_under[0] if self.holds_under else ""}
+        out = {"expected_verdict": self.verdict, "expected_condition": self.holds_on or ""}
         if self.holds_exactly_on is not None:
             out["expected_set"] = self.holds_exactly_on
         return out
@@ -139,6 +139,7 @@ def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: fl
 def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: dict | None = None) -> Outcome:
     from derivations.latex import latex
     from derivations.statements import as_text
+    from derivations import sets
     from derivations.verdicts import check
 
     start = time.perf_counter()
@@ -149,8 +150,8 @@ def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: d
     return Outcome(
         id=claim.id, text=text, basis=basis, torus=torus, spelling=spelling,
         understood=as_text(claim.statement), verdict=verdict.verdict, reason=verdict.reason,
-        holds_under=tuple(verdict.holds_under), holds_exactly_on=getattr(verdict, "holds_exactly_on", None),
-        holds_on_text=getattr(verdict, "holds_on_text", None), latex=forms,
+        holds_under=tuple(verdict.holds_under), holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
+        holds_on_text=verdict.holds_on if verdict.holds_exactly_on else "nowhere", latex=forms,
         seconds=time.perf_counter() - start, expected=expected or {})
 
 

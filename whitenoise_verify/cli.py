@@ -36,7 +36,7 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def run_symbolic(as_json: bool, verbose: bool = False) -> int:
+def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -> int:
     from derivations.report import rows
 
     from . import symbolic_report
@@ -44,6 +44,8 @@ def run_symbolic(as_json: bool, verbose: bool = False) -> int:
     table = rows()
     if as_json:
         print(json.dumps([r.as_json() for r in table], indent=2))
+    elif markdown:
+        print(symbolic_report.markdown(table), end="")
     else:
         print(symbolic_report.text(table, verbose=verbose))
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
@@ -185,6 +187,7 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
+    sym.add_argument("--markdown", action="store_true", help="print the verdict table as the README shows it")
     sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
                      help="after the summary table, each claim's statement, rebuilt form and reason")
     montecarlo_command.add_parser(sub)
@@ -263,7 +266,7 @@ def run_everything(verbose: bool = False) -> int:
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False)),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown),
     "montecarlo": montecarlo_command.run,
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),

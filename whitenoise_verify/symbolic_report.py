@@ -10,8 +10,8 @@ NOWHERE = "—"
 
 
 def holds_for(row: Row) -> str:
-    """The "holds for" column: the one place that says what it shows (today the broadest condition tried)."""
-    return row.holds_under[0] if row.holds_under else NOWHERE
+    """The "holds for" column: the one place that says what it shows, the exact set where the claim holds."""
+    return row.holds_on if row.holds_exactly_on else NOWHERE
 
 
 def _mark(row: Row) -> str:
@@ -49,6 +49,7 @@ def details(rows: list[Row]) -> str:
         lines.append(_wrap("rebuilt", r.rebuilt))
         if r.threshold:
             lines.append(_wrap("threshold", r.threshold))
+        lines.append(_wrap("holds on", holds_for(r)))
         lines.append(_wrap("reason", r.reason))
         lines.append("")
     return "\n".join(lines)
@@ -67,3 +68,11 @@ def text(rows: list[Row], verbose: bool = False) -> str:
         parts.append(details(rows))
     parts.append(verdict_line(rows))
     return "\n".join(parts)
+
+
+def markdown(rows: list[Row]) -> str:
+    """The verdict table as the README shows it (the README's table is this output)."""
+    escape = lambda text: text.replace("|", "\\|")  # noqa: E731
+    lines = ["| id | Eq. | verdict | holds exactly for | reason |", "|---|---|---|---|---|"]
+    lines += [f"| `{r.id}` | {r.equation} | {r.verdict} | {escape(holds_for(r))} | {escape(r.reason)} |" for r in rows]
+    return "\n".join(lines) + "\n"

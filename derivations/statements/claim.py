@@ -75,9 +75,7 @@ def user_claim(text: str, basis: str = "complex", torus: bool = False, id: str =
         probes = PROBES
     extra = {}
     if torus:
-        from ..claims.torus import TORUS_REGIMES  # the regimes of the document's own torus claims
-
-        extra["regimes"] = TORUS_REGIMES
+        extra.update(components=(omega1, omega2), names=("omega_1", "omega_2"))
     return Claim(id=id, equation="user", section="user", statement=statement,
                  conditions=f"stated by the user ({'torus, ' if torus else ''}{basis} basis)",
                  exact=exact, rebuilt=lambda: difference(statement, exact), probes=probes, **extra)
