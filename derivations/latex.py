@@ -180,13 +180,29 @@ _SECTIONS = {"1": "Using the 1D complex Fourier basis", "2": "Using the 1D real 
              "beyond": "Beyond the document: any orthonormal basis"}
 
 
+def _provenance() -> str:
+    """Which versions produced the document, from the installed packages' metadata."""
+    from importlib import metadata
+
+    def version(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    names = ("whitenoise-verify", "sympy", "mpmath", "numpy")
+    listed = ", ".join(f"{name} {version(name)}" for name in names)
+    return (f"% produced by {listed}\n\\noindent\\textit{{Produced by}} "
+            + text(listed) + ".\n")
+
+
 def document() -> tuple[str, dict[str, str]]:
     """derivation.tex, and one snippet per claim keyed by its file name (eq05.tex, ...)."""
     from .claims import claims
 
     table = rows()
     by_id = {c.id: c for c in claims()}
-    body, snippets, section = [_PREAMBLE], {}, None
+    body, snippets, section = [_PREAMBLE, _provenance()], {}, None
     for r in table:
         claim = by_id[r.id]
         if claim.section != section:

@@ -24,10 +24,9 @@ def test_the_issue_example_is_exact_under_the_condition_omega_a_nonzero_integer(
     result = json.loads(out)
     assert code == 0 and result["verdict"] == "exact under condition"
     assert result["understood"] == "Var[P] = 1 - 1/N"
-    if result["holds_exactly_on"] is not None:  # the engine's machine-readable set
-        assert result["holds_exactly_on"] == [[{"q": 1, "r": [0], "zero": False}]]
-    else:
-        assert result["holds_under"][0] == "omega a nonzero integer"
+    assert result["holds_exactly_on"] == [[{"q": 1, "r": [0], "zero": False}]]
+    assert result["holds_on_text"] == "omega a nonzero integer"
+    assert result["versions"]["whitenoise-verify"]
     assert "fails at omega = 3/10" in result["reason"]  # the witness
     assert result["latex"]["statement"] == r"\operatorname{Var}P(\omega)^{\mathrm{c}} = 1 - \frac{1}{N}"
 

@@ -24,7 +24,9 @@ def rows_once(computed_rows, monkeypatch):
 
 def test_symbolic_json_lists_every_claim_with_matching_verdicts(capsys):
     assert main(["symbolic", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    payload = json.loads(capsys.readouterr().out)
+    rows = payload["claims"]
+    assert payload["versions"]["sympy"] == __import__("sympy").__version__
     assert {r["id"] for r in rows} == {c.id for c in derivations.claims()}
     assert all(r["matches"] for r in rows)
     eq6 = next(r for r in rows if r["id"] == "eq6")
@@ -78,13 +80,21 @@ def test_the_record_is_what_a_row_is_compared_with(monkeypatch):
     assert derivations.report.row(eq12, recorded).matches
 
 
-def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, rows_once):
+def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, rows_once, monkeypatch):
+    from whitenoise_verify import montecarlo_command
+
+    # The plumbing of the main command, at the campaign's derived minimum (the full default
+    # campaign runs once in the suite, in test_campaign.py).
+    from numeric.campaign import minimum_runs
+
+    minimum = minimum_runs()
+    monkeypatch.setattr(montecarlo_command, "DEFAULT_RUNS", minimum)
     assert main([]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[0].split()[:3] == ["id", "eq.", "verdict"]
     n = len(derivations.claims())
     assert lines[-2] == f"symbolic:    {n} of {n} verdicts as recorded"
-    assert lines[-1].startswith("Monte Carlo: ") and "checks as expected (seed 0, --runs 20000)" in lines[-1]
+    assert lines[-1].startswith("Monte Carlo: ") and f"checks as expected (seed 0, --runs {minimum})" in lines[-1]
     assert "NOT as expected" not in lines[-1]
     assert not any(line.strip().startswith("rebuilt") for line in lines)  # details only with --verbose
 
@@ -92,12 +102,12 @@ def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, ro
 def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeypatch, capsys, rows_once):
     from types import SimpleNamespace
 
-    from whitenoise_verify import cli
+    from whitenoise_verify import cli, montecarlo_command
 
     checks = [SimpleNamespace(ok=True, label="E[P]", basis="real", N=4)] * 9
     checks.append(SimpleNamespace(ok=False, label="Var P = 1 (control)", basis="complex", N=4))
     result = SimpleNamespace(checks=checks, ok=False, seed=0, base_runs=20000)
-    monkeypatch.setattr(cli, "_campaign", lambda seed, runs, workers: result)
+    monkeypatch.setattr(montecarlo_command, "campaign", lambda seed, runs, workers, scheduler=None: result)
     monkeypatch.setattr(cli, "_montecarlo_text", lambda result, verbose: "(report)")
     assert main([]) == 1
     assert capsys.readouterr().out.strip().splitlines()[-1] == (
@@ -117,3 +127,12 @@ def test_usage_errors_are_one_line_exit_2(argv, needle):
     assert done.stdout == ""
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0] and "Traceback" not in done.stderr
+
+
+def test_version_comes_from_the_package_metadata(capsys):
+    from importlib import metadata
+
+    with pytest.raises(SystemExit) as done:
+        main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out.strip() == f"whitenoise-verify {metadata.version('whitenoise-verify')}"

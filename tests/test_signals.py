@@ -113,7 +113,8 @@ import derivations.report as report
 row = report.Row(id="eq1", equation="1", section="1", statement="F = " + "x" * 200, rebuilt="F = y",
                  conditions="", verdict="exact", reason="holds", holds_under=("every real omega",),
                  expected_verdict="exact", expected_condition="every real omega", statement_latex="F",
-                 rebuilt_latex="F", threshold=None)
+                 rebuilt_latex="F", threshold=None, holds_exactly_on=[["any"]], holds_on="omega any real",
+                 holds_on_latex="", limits=[], witnesses=[], classes_tried=8)
 report.rows = lambda: [row] * 3000   # far more than a pipe holds
 """
 
@@ -134,4 +135,4 @@ def test_head_reads_its_bytes_and_nothing_is_said(tmp_path):
     script.write_text(BIG_TABLE + RUN)
     done = subprocess.run(f'"{sys.executable}" "{script}" symbolic --json | head -c 10', shell=True,
                           capture_output=True)
-    assert done.stdout == b'[\n  {\n    '[:10] and done.stderr == b""
+    assert done.stdout == b'{\n  "versions"'[:10] and done.stderr == b""

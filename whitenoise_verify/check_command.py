@@ -21,6 +21,7 @@ from pathlib import Path
 
 from derivations.errors import InvalidArgument
 from whitenoise_io import EXIT_DIFFERS, EXIT_OK, OutputError, write_atomic
+from . import identity
 
 BASES = ("complex", "real", "cos-cos")
 MAX_CLAIMS = 200  # claims in one file: each takes up to a second or two
@@ -186,7 +187,7 @@ def run_statement(args) -> int:
         out = outcome.as_json()
         if tests is not None:
             out["montecarlo"] = tests.as_json()
-        print(json.dumps(out, indent=2))
+        print(identity.dumps(out, indent=2))
     else:
         print(_statement_text(outcome))
         if tests is not None:
@@ -286,7 +287,7 @@ def run_file(args) -> int:
 
         write_atomic(Path(args.junit_xml), junit_xml(path, outcomes))
     if args.json:
-        print(json.dumps([o.as_json() for o in outcomes], indent=2))
+        print(identity.dumps([o.as_json() for o in outcomes], indent=2))
     else:
         print(_file_table(outcomes))
         for o in differ:

@@ -18,6 +18,7 @@ from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
 from . import montecarlo_command
 from .outputs import OutputError
+from . import identity
 
 COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command", "check_command")
 """Commands that live in their own module (``whitenoise_verify.<name>``), each with
@@ -43,7 +44,7 @@ def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -
 
     table = rows()
     if as_json:
-        print(json.dumps([r.as_json() for r in table], indent=2))
+        print(identity.dumps([r.as_json() for r in table], indent=2))
     elif markdown:
         print(symbolic_report.markdown(table), end="")
     else:
@@ -182,6 +183,8 @@ def parser() -> argparse.ArgumentParser:
                        "Exit status: 0 all as recorded, 1 a verdict or check differs, 2 usage error, "
                        "3 environment failed (disk full, out of memory, tool missing), 4 bug, "
                        "130 interrupted, 141 broken pipe, 143 terminated.")
+    p.add_argument("--version", action="version", version=f"%(prog)s {identity.version()}",
+                   help="print the version and exit")
     p.add_argument("--verbose", action="store_true",
                    help="without a command: every claim's details and the full Monte Carlo tables")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)

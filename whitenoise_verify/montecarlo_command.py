@@ -10,6 +10,7 @@ import warnings
 
 from derivations.errors import InvalidArgument
 from whitenoise_io import EXIT_DIFFERS, EXIT_OK
+from . import identity
 
 DEFAULT_RUNS = 8000  # meets the README's goals (Var P to 1 % at N = 64) in well under a minute on 2 cores
 MAX_RUNS = 10**9
@@ -136,7 +137,7 @@ def run(args) -> int:
         runs = DEFAULT_RUNS
     result = campaign(args.seed, runs, workers, args.scheduler)
     if args.json:
-        print(json.dumps(montecarlo_report.as_json(result), indent=1))
+        print(identity.dumps(montecarlo_report.as_json(result), indent=1))
     else:
         print(montecarlo_report.text(result, verbose=args.verbose))
     return EXIT_OK if result.ok else EXIT_DIFFERS

@@ -18,6 +18,7 @@ import sys
 
 from derivations.errors import InvalidArgument
 from whitenoise_io.exits import EXIT_OK
+from . import identity
 
 GENERATE_BYTES_PER_COORDINATE = 8 * 2  # the float64 array and its formatted text, one file at a time
 DEFAULT_LMAX, MAX_LMAX = 16, 64
@@ -251,7 +252,7 @@ def _torus_text(result: dict) -> str:
 
 def _emit(args, result: dict, text: str) -> None:
     if args.json:
-        print(json.dumps(result, indent=1))
+        print(identity.dumps(result, indent=1))
     elif getattr(args, "csv", False):
         table = result["rings"] if "rings" in result else result["degrees"]
         buffer = io.StringIO()

@@ -15,6 +15,8 @@ from pathlib import Path
 from derivations.errors import InvalidArgument
 from whitenoise_io.exits import EXIT_DIFFERS, EXIT_OK
 
+from . import identity
+
 DEFAULT_MODES = 48  # degrees 1..6 on a sphere
 DEFAULT_TOLERANCE = 1e-3
 
@@ -130,7 +132,7 @@ def _check(basis, band_list, runs: int, seed: int, as_json: bool) -> int:
     decided, z_crit = decide(checks)
     ok = all(c.ok for c in decided)
     if as_json:
-        print(json.dumps(dict(ok=ok, z_crit=z_crit, runs=runs, seed=seed, checks=[
+        print(identity.dumps(dict(ok=ok, z_crit=z_crit, runs=runs, seed=seed, checks=[
             dict(label=c.label, N=c.N, expect=c.expect, tested=c.tested, estimate=c.estimate, se=c.se, z=c.z,
                  rejected=c.rejected, ok=c.ok) for c in decided]), indent=1))
         return EXIT_OK if ok else EXIT_DIFFERS
@@ -300,7 +302,7 @@ def run(args) -> int:
 
         envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed)
     if args.json:
-        print(json.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),
+        print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),
                          indent=1))
     else:
         print(_table(args.mesh, basis, measured, n_samples, runs_k, envelope))
