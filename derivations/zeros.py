@@ -29,7 +29,7 @@ from functools import cache
 import sympy as sp
 
 from . import sets
-from .sets import ANY, NONZERO, Classes
+from .sets import NONZERO, Classes
 
 _I_SYMBOL = "i"
 _NUMERIC_TOLERANCE = 1e-9

@@ -9,16 +9,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
-import sys
 
 from derivations.errors import InvalidArgument
 from whitenoise_io import exits
 from whitenoise_io.exits import EXIT_DIFFERS as EXIT_MISMATCH, EXIT_OK
 
-from . import montecarlo_command
+from . import identity, montecarlo_command
+from .arguments import at_least_one as _at_least_one, typed as _argument
 from .outputs import OutputError
-from . import identity
 
 COMMAND_MODULES: tuple[str, ...] = ("rings_command", "surface_command", "check_command")
 """Commands that live in their own module (``whitenoise_verify.<name>``), each with
@@ -139,31 +137,6 @@ def run_bench(repeat: int) -> int:
         for line in figures():
             print(line, flush=True)
     return EXIT_OK
-
-
-def _argument(name: str, convert, kind: str, check):
-    """An argparse type: convert the text, then apply the project's own check of the value."""
-
-    def parse(text: str):
-        try:
-            value = convert(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
-        try:
-            return check(value)
-        except InvalidArgument as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    return parse
-
-
-def _at_least_one(name: str):
-    def check(value: int) -> int:
-        if not value >= 1:
-            raise InvalidArgument(f"{name}={value} must be an integer >= 1")
-        return value
-
-    return check
 
 
 def _repeat_in_range(value: int) -> int:

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
 import warnings
 
 from derivations.errors import InvalidArgument
 from whitenoise_io import EXIT_DIFFERS, EXIT_OK
 from . import identity
+from .arguments import typed as _typed, whole_number as _whole_number
 
 DEFAULT_RUNS = 8000  # meets the README's goals (Var P to 1 % at N = 64) in well under a minute on 2 cores
 MAX_RUNS = 10**9
@@ -20,33 +19,6 @@ def default_workers() -> int:
     from numeric.cluster import cpu_count
 
     return min(2, cpu_count())
-
-
-def _typed(name: str, convert, kind: str, check):
-    """An argparse type: convert the text, then apply the project's own check of the value."""
-
-    def parse(text: str):
-        try:
-            value = convert(text)
-        except (ValueError, OverflowError):
-            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
-        try:
-            return check(value)
-        except InvalidArgument as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    return parse
-
-
-def _whole_number(text: str) -> int:
-    """'20000' or '1e9': a whole number, written either way."""
-    try:
-        return int(text)
-    except ValueError:
-        value = float(text)
-        if not (math.isfinite(value) and value == int(value)):
-            raise ValueError(text) from None
-        return int(value)
 
 
 def _runs_in_range(value: int) -> int:

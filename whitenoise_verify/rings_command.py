@@ -12,51 +12,28 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import json
 import math
 import sys
 
 from derivations.errors import InvalidArgument
 from whitenoise_io.exits import EXIT_OK
 from . import identity
-
-GENERATE_BYTES_PER_COORDINATE = 8 * 2  # the float64 array and its formatted text, one file at a time
-DEFAULT_LMAX, MAX_LMAX = 16, 64
-GENERATED_N, GENERATED_SETS = 256, 10
+from .arguments import at_least as _at_least, typed, whole_number
 
 
 def _parsed(name: str, convert, check=None):
-    def parse(text: str):
-        try:
-            value = convert(text)
-        except (ValueError, OverflowError):
-            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {convert.__doc__}") from None
-        try:
-            return check(value) if check else value
-        except InvalidArgument as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-
-    return parse
+    """An argument type whose kind, for the message, is the converter's docstring."""
+    return typed(name, convert, convert.__doc__, check)
 
 
 def _count(text: str) -> int:
     """an integer"""
-    try:
-        return int(text)
-    except ValueError:
-        value = float(text)  # '1e9' is a count too
-        if not value.is_integer():
-            raise ValueError(text) from None
-        return int(value)
+    return whole_number(text)
 
 
-def _at_least(name: str, low: int, high: int | None = None):
-    def check(value: int) -> int:
-        if not value >= low or (high is not None and not value <= high):
-            raise InvalidArgument(f"{name}={value} must be an integer >= {low}" + (f" and <= {high}" if high else ""))
-        return value
-
-    return check
+GENERATE_BYTES_PER_COORDINATE = 8 * 2  # the float64 array and its formatted text, one file at a time
+DEFAULT_LMAX, MAX_LMAX = 16, 64
+GENERATED_N, GENERATED_SETS = 256, 10
 
 
 def _seed(value: int) -> int:

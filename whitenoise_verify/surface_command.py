@@ -7,7 +7,6 @@ and K (``numeric.surface``).  ``--generate`` writes area-uniform white noise ins
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -16,33 +15,10 @@ from derivations.errors import InvalidArgument
 from whitenoise_io.exits import EXIT_DIFFERS, EXIT_OK
 
 from . import identity
+from .arguments import at_least_one as _at_least_one, typed as _argument
 
 DEFAULT_MODES = 48  # degrees 1..6 on a sphere
 DEFAULT_TOLERANCE = 1e-3
-
-
-def _argument(name: str, convert, kind: str, check):
-    """An argparse type: convert the text, then apply the check (its InvalidArgument becomes the message)."""
-    import argparse
-
-    def parse(text: str):
-        try:
-            return check(convert(text))
-        except InvalidArgument as error:
-            raise argparse.ArgumentTypeError(str(error)) from None
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
-
-    return parse
-
-
-def _at_least_one(name: str):
-    def check(value: int) -> int:
-        if not value >= 1:
-            raise InvalidArgument(f"{name}={value} must be an integer >= 1")
-        return value
-
-    return check
 
 
 def _check_seed(value: int) -> int:
