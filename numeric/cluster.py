@@ -214,8 +214,11 @@ def dask_cluster(address: str, timeout: float = DASK_TIMEOUT_S):
     try:
         from dask.distributed import Client
     except ImportError:
-        raise InvalidArgument(f"scheduler={address!r} needs dask.distributed: "
-                              "pip install 'whitenoise-verify[dask]'") from None
+        # A missing optional package is the environment's failure (exit 3), as for the surfaces extra.
+        from whitenoise_io.exits import EnvironmentFailure
+
+        raise EnvironmentFailure(f"montecarlo --scheduler needs the optional extra: "
+                                 "pip install 'whitenoise-verify[dask]' (module 'distributed' is missing)") from None
     try:
         client = Client(address, timeout=timeout, set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as error:

@@ -167,3 +167,22 @@ def test_huge_run_stays_bounded_and_a_signal_ends_it_and_its_workers(signum):
         if process.poll() is None:
             process.kill()
             process.wait()
+
+
+def test_scheduler_without_the_dask_extra_names_the_extra_and_exits_3(monkeypatch, capsys):
+    import builtins
+
+    from whitenoise_verify.cli import main
+
+    real_import = builtins.__import__
+
+    def no_dask(name, *args, **kwargs):
+        if name.startswith(("dask", "distributed")):
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_dask)
+    assert main(["montecarlo", "--scheduler", "tcp://127.0.0.1:8786", "--runs", "2000"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["whitenoise-verify: error: montecarlo --scheduler needs the optional extra: "
+                   "pip install 'whitenoise-verify[dask]' (module 'distributed' is missing)"]
