@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
+import signal
 from dataclasses import asdict, dataclass
 from importlib import resources
 
@@ -159,6 +160,23 @@ def rows(workers: int | None = None) -> list[Row]:
     if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
         done = {i: _row_at(i) for i in order}
     else:
-        with multiprocessing.get_context("fork").Pool(workers) as pool:
+        pool = multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_worker)
+        try:
             done = dict(zip(order, pool.map(_row_at, order, chunksize=1)))
+            pool.close()  # workers finish and exit on their own: no signal, nothing printed
+        except BaseException:
+            pool.terminate()
+            raise
+        finally:
+            pool.join()
     return [done[i] for i in range(len(claims()))]
+
+
+def _quiet_worker() -> None:
+    """A worker leaves interrupts to its parent and dies quietly when terminated.
+
+    (The parent's handlers, e.g. the command line's SIGTERM -> exception, are inherited
+    by fork and would print a traceback in a worker the pool terminates.)
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
