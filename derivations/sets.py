@@ -76,8 +76,14 @@ def union(a: Element, b: Element) -> Element:
     return classes(q, _rationals(a, q) | _rationals(b, q), a.zero or b.zero)
 
 
-def _covers(big: Alternative, small: Alternative) -> bool:
+def covers(big: Alternative, small: Alternative) -> bool:
+    """Every point of the alternative ``small`` lies in ``big``."""
     return all(contains(b, s) for b, s in zip(big, small))
+
+
+def within(inner, outer) -> bool:
+    """Every alternative of the union ``inner`` lies in one alternative of ``outer``."""
+    return all(any(covers(o, a) for o in outer) for a in inner)
 
 
 def simplify(alternatives) -> tuple[Alternative, ...]:
@@ -92,8 +98,8 @@ def simplify(alternatives) -> tuple[Alternative, ...]:
         changed = False
         for a, b in combinations(sorted(alts, key=_key), 2):
             differing = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
-            if _covers(a, b) or _covers(b, a):
-                alts.discard(b if _covers(a, b) else a)
+            if covers(a, b) or covers(b, a):
+                alts.discard(b if covers(a, b) else a)
             elif len(differing) == 1:
                 i = differing[0]
                 alts -= {a, b}
@@ -109,8 +115,8 @@ def _key(alternative: Alternative):
     return tuple((0, "") if e == ANY else (1, "") if e == NONZERO else (2, repr(e)) for e in alternative)
 
 
-def everywhere(alternatives, dimension: int) -> bool:
-    return any(all(e == ANY for e in a) for a in alternatives) and dimension >= 0
+def everywhere(alternatives) -> bool:
+    return any(all(e == ANY for e in a) for a in alternatives)
 
 
 def as_json(alternatives) -> list:

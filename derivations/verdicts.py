@@ -108,13 +108,6 @@ class Verdict:
     classes_tried: int = 0
     unproved: tuple[str, ...] = ()
 
-    def as_json(self) -> dict:
-        return {"verdict": self.verdict, "reason": self.reason, "holds_under": list(self.holds_under),
-                "holds_exactly_on": sets.as_json(self.holds_exactly_on), "holds_on": self.holds_on,
-                "holds_on_latex": self.holds_on_latex, "limits": list(self.limits),
-                "witnesses": list(self.witnesses), "classes_tried": self.classes_tried,
-                "unproved": list(self.unproved)}
-
 
 # --- numbers for reasons -------------------------------------------------------------
 
@@ -167,18 +160,10 @@ def _failure_points(claim: Claim, found: zeros.ZeroSet, limit: int = 6) -> tuple
 # --- the sets ------------------------------------------------------------------------
 
 
-def _scale(claim: Claim) -> sp.Expr:
-    """What the numeric screen measures d against: |lhs| + |rhs| (d itself for log statements)."""
-    lhs, rhs = claim.sides()
-    return sp.Abs(lhs) + sp.Abs(rhs)
-
-
 def _log_free(d: sp.Expr) -> sp.Expr:
     """c log(u) + b (b free of logs and symbols) vanishes exactly where u - exp(-b / c) does."""
     logs = [f for f in d.atoms(sp.log) if f.free_symbols]
-    if not logs:
-        return d
-    if len(logs) > 1:
+    if len(logs) != 1:
         return d
     (log_term,) = logs
     c = d.coeff(log_term)
@@ -208,8 +193,8 @@ def _findings(claim: Claim, d: sp.Expr) -> _Findings:
     if claim.cases is not None:
         return _Findings(_case_set(claim, d), None, False, False)
     target = _log_free(d)
-    exact = zeros.zero_set(target, _scale(claim), claim.components, N)
-    if sets.everywhere(exact.alternatives, len(claim.components)):
+    exact = zeros.zero_set(target, claim.components, N)
+    if sets.everywhere(exact.alternatives):
         return _Findings(exact, None, False, False)
     frequency_free = not (d.free_symbols & set(claim.components))
     large_omega = (len(claim.components) == 1 and not frequency_free
@@ -224,11 +209,6 @@ def _findings(claim: Claim, d: sp.Expr) -> _Findings:
 
 def _is_zero(value) -> bool:
     return value is not None and not identities.numerically_nonzero(value) and sp.simplify(value) == 0
-
-
-def _within(inner, outer) -> bool:
-    """Every alternative of ``inner`` lies in one alternative of ``outer``."""
-    return all(any(sets._covers(o, a) for o in outer) for a in inner)
 
 
 # --- the verdict -----------------------------------------------------------------------
@@ -251,8 +231,7 @@ def check(claim: Claim) -> Verdict:
     record = dict(holds_exactly_on=exact_set, holds_on=words, holds_on_latex=latex,
                   witnesses=_failure_points(claim, found.exact), classes_tried=found.exact.max_q,
                   unproved=found.exact.unproved)
-    everywhere = sets.everywhere(exact_set, len(names))
-    if everywhere:
+    if sets.everywhere(exact_set):
         how = f" ({claim.checked_by})" if claim.checked_by else ""
         return Verdict(claim.id, EXACT, f"holds for {words}{how}", (words,), **record)
     shown = witness(claim)
@@ -264,7 +243,7 @@ def check(claim: Claim) -> Verdict:
     record["limits"] = tuple(limits)
     tried = _tried(claim, found.exact)
     domain = claim.stated_domain
-    if domain is not None and domain != OMEGA_TO_INFINITY and not _within(domain, exact_set):
+    if domain is not None and domain != OMEGA_TO_INFINITY and not sets.within(domain, exact_set):
         where = sets.words(domain, names)
         holds = f"holds exactly for {words}" if exact_set else "holds exactly nowhere"
         reason = f"false as written: fails inside its stated domain ({where}){fails}; {holds}"
@@ -299,7 +278,7 @@ def _limit_records(claim: Claim, found: _Findings, exact_set) -> list[dict]:
     if found.N_alone:
         out.append({"limit": "N -> oo", "in words": "as N -> oo", "holds_on": [["any"] * len(claim.names)]})
     limit = found.large_N
-    if limit is not None and limit.alternatives and not _within(limit.alternatives, exact_set):
+    if limit is not None and limit.alternatives and not sets.within(limit.alternatives, exact_set):
         where = sets.words(limit.alternatives, claim.names)
         if limit.exceptions:
             where += f", except {sets.words(limit.exceptions, claim.names)}"

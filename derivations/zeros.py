@@ -31,7 +31,6 @@ import sympy as sp
 from . import sets
 from .sets import NONZERO, Classes
 
-_I_SYMBOL = "i"
 _NUMERIC_TOLERANCE = 1e-9
 
 
@@ -82,34 +81,34 @@ def _opaque(expr: sp.Expr) -> sp.Expr:
 
 @dataclass(frozen=True)
 class Numeric:
-    """d (and both sides) as fast floating-point functions of the components, N and the rest."""
+    """d as a fast floating-point function of the components, N and the rest, term by term."""
 
     components: tuple[sp.Symbol, ...]
     others: tuple[sp.Symbol, ...]
-    d: object
-    scale: object
+    terms: object
 
     def value(self, point: tuple, n: float, trial: int) -> tuple[complex, float]:
-        rest = [(_OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)] if not s.is_integer else 2 + (trial + k) % 3)
-                for k, s in enumerate(self.others)]
+        """d at the point, and the sum of its terms' sizes (the scale its smallness is judged by)."""
+        rest = [_other_value(s, trial, k) for k, s in enumerate(self.others)]
         try:
-            terms = [complex(t) for t in self.d(*point, n, *rest)]
+            terms = [complex(t) for t in self.terms(*point, n, *rest)]
         except (ZeroDivisionError, OverflowError, ValueError, TypeError):
             return complex("nan"), 1.0
         return sum(terms), sum(abs(t) for t in terms)
 
 
-def numeric(d: sp.Expr, scale: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol) -> Numeric:
-    """d compiled once as the list of its terms: their sum is d, the sum of their sizes its scale.
-
-    (``scale`` is accepted for symmetry with the claim's sides; the terms give a scale of
-    the same order without compiling a second expression.)
-    """
+def numeric(d: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol) -> Numeric:
+    """d compiled once as the list of its terms: their sum is d, the sum of their sizes its scale."""
     d = _opaque(d)
     others = tuple(sorted(d.free_symbols - set(components) - {n_symbol}, key=sp.default_sort_key))
     args = (*components, n_symbol, *others)
     terms = sp.lambdify(args, list(sp.Add.make_args(d)), modules=_MODULES)
-    return Numeric(components, others, terms, None)
+    return Numeric(components, others, terms)
+
+
+def _other_value(symbol: sp.Symbol, trial: int, k: int) -> float:
+    """The value a symbol other than the components and N takes at a trial point."""
+    return 2 + (trial + k) % 3 if symbol.is_integer else _OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)]
 
 
 def _point(states: tuple[State, ...], trial: int) -> tuple[float, ...]:
@@ -138,10 +137,6 @@ def screen(f: Numeric, states: tuple[State, ...], trials: int = 3) -> tuple | No
 # --- symbolic proof ----------------------------------------------------------------
 
 
-def _opened(expr: sp.Expr) -> sp.Expr:
-    return expr.replace(sp.sinc, lambda a: sp.sin(a) / a)
-
-
 _PI = sp.Dummy("pi")  # pi is transcendental: as an independent symbol it decides nothing wrongly
 _IMAG = sp.Dummy("imag")  # i, with i^2 = -1 imposed by reduction (and i = zeta^(M/4) at classes)
 _ZETA = sp.Dummy("zeta")
@@ -151,9 +146,10 @@ _ZETA = sp.Dummy("zeta")
 class ZForm:
     """d as numerator / denominator polynomials in z_c = exp(i pi omega_c / Q_c), omega_c and the rest.
 
-    Both are elements of one polynomial ring over the rationals (or an extension, for
-    other algebraic numbers) with generators zeta, i, z_c, omega_c, N, pi and the
-    remaining symbols, zeta first so that division by a polynomial in zeta reduces in zeta.
+    Both are elements of one polynomial ring over the rationals with generators zeta, i,
+    z_c, omega_c, the remaining symbols, pi and any other algebraic number (kept as a
+    generator of its own, so a zero that needs its relation is left unproved), zeta
+    first so that division by a polynomial in zeta reduces in zeta.
     """
 
     components: tuple[sp.Symbol, ...]
@@ -462,18 +458,17 @@ def _states(qs: tuple[int, ...]) -> list[State]:
 class _Pattern:
     """d with some components set to 0 (a zero pattern), lazily compiled and rewritten."""
 
-    def __init__(self, d: sp.Expr, scale: sp.Expr, components, zeros: tuple[bool, ...], n_symbol):
+    def __init__(self, d: sp.Expr, components, zeros: tuple[bool, ...], n_symbol):
         point = {c: 0 for c, z in zip(components, zeros) if z}
         self.free = tuple(c for c, z in zip(components, zeros) if not z)
         self.d = sp.sympify(d).subs(point).doit() if point else sp.sympify(d)
         self.undefined = self.d.has(sp.nan, sp.zoo, sp.oo, -sp.oo)
-        self.scale = sp.sympify(scale).subs(point).doit() if point else sp.sympify(scale)
         self.n_symbol = n_symbol
-        self._numeric = self._form = None
+        self._numeric = self._form = self._leading = None
 
     def numeric(self) -> Numeric:
         if self._numeric is None:
-            self._numeric = numeric(self.d, self.scale, self.free, self.n_symbol)
+            self._numeric = numeric(self.d, self.free, self.n_symbol)
         return self._numeric
 
     def form(self) -> ZForm:
@@ -481,14 +476,18 @@ class _Pattern:
             self._form = z_form(self.d, self.free)
         return self._form
 
+    def leading(self) -> "_LeadingScreen":
+        if self._leading is None:
+            self._leading = _LeadingScreen(self.form(), self.n_symbol)
+        return self._leading
+
 
 def _combined(zeros, states) -> tuple[State, ...]:
     it = iter(states)
     return tuple(State("zero") if z else next(it) for z in zeros)
 
 
-def zero_set(d: sp.Expr, scale: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol,
-             decide=None) -> ZeroSet:
+def zero_set(d: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol, decide=None) -> ZeroSet:
     """The union of state combinations at which d is identically 0.
 
     ``decide(pattern, states)`` replaces the exact-zero test (e.g. by the large-N test);
@@ -499,14 +498,14 @@ def zero_set(d: sp.Expr, scale: sp.Expr, components: tuple[sp.Symbol, ...], n_sy
     states = _states(qs)
     holding, failing, failures, unproved = [], [], [], []
     for zeros in itertools.product((False, True), repeat=len(components)):
-        pattern = _Pattern(d, scale, components, zeros, n_symbol)
+        pattern = _Pattern(d, components, zeros, n_symbol)
         if pattern.undefined:
             failures.append((tuple(0.0 if z else math.nan for z in zeros), 0))
             continue
         for combo in itertools.product(states, repeat=len(pattern.free)):
             full = _combined(zeros, combo)
             alternative = tuple(s.element() for s in full)
-            if decide is None and any(sets._covers(h, alternative) for h in holding):
+            if decide is None and any(sets.covers(h, alternative) for h in holding):
                 continue
             if decide is not None:
                 (holding if decide(pattern, combo) else failing).append(alternative)
@@ -520,7 +519,7 @@ def zero_set(d: sp.Expr, scale: sp.Expr, components: tuple[sp.Symbol, ...], n_sy
             else:
                 unproved.append(", ".join(s.label(str(c)) for s, c in zip(full, components)))
     simplified = sets.simplify(holding)
-    exceptions = sets.simplify(f for f in failing if any(sets._covers(h, f) for h in simplified))
+    exceptions = sets.simplify(f for f in failing if any(sets.covers(h, f) for h in simplified))
     return ZeroSet(simplified, max(qs), tuple(failures), tuple(unproved), exceptions)
 
 
@@ -588,7 +587,7 @@ class _LeadingScreen:
             elif sym == _ZETA:
                 values.append(1.0)
             else:
-                values.append(_OTHER_VALUES[(trial + k) % len(_OTHER_VALUES)] if not sym.is_integer else 2 + trial)
+                values.append(_other_value(sym, trial, k))
         return values
 
     def may_vanish(self, states: tuple[State, ...]) -> bool:
@@ -620,14 +619,11 @@ def large_N_zero_at(pattern, states: tuple[State, ...], n_symbol: sp.Symbol) -> 
         return False
     if n_symbol not in form.ring.symbols:
         return proved_zero(form, states)
-    if getattr(pattern, "leading", None) is None:
-        pattern.leading = _LeadingScreen(form, n_symbol)
-    if not pattern.leading.may_vanish(states):
+    if not pattern.leading().may_vanish(states):
         return False
     return all(top < bottom for top, bottom in large_N_degrees(form, states, n_symbol))
 
 
 def large_N_set(d: sp.Expr, components: tuple[sp.Symbol, ...], n_symbol: sp.Symbol) -> ZeroSet:
     """Where lim_{N -> oo} d = 0, over the same states as ``zero_set`` (every class tested on its own)."""
-    return zero_set(d, sp.Integer(1), components, n_symbol,
-                    decide=lambda pattern, states: large_N_zero_at(pattern, states, n_symbol))
+    return zero_set(d, components, n_symbol, decide=lambda pattern, states: large_N_zero_at(pattern, states, n_symbol))
