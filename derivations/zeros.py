@@ -163,13 +163,24 @@ class ZForm:
         return self.ring.gens[self.ring.symbols.index(symbol)]
 
 
+def _rate(f: sp.Expr, component: sp.Symbol) -> sp.Rational | None:
+    """a in sinc, sin or cos(a pi omega_c + ...) or exp(i a pi omega_c + ...), when rational and nonzero."""
+    unit = sp.I * sp.pi if isinstance(f, sp.exp) else sp.pi
+    a = sp.expand(f.args[0]).coeff(component) / unit
+    return sp.Rational(a) if a.is_Rational and a != 0 else None
+
+
+_PHASES = (sp.sinc, sp.sin, sp.cos, sp.exp)
+
+
 def _phase_periods(expr: sp.Expr, components) -> tuple[int, ...]:
+    """Q_c: the lcm of the denominators of every rate, so that each phase is an integer power of z_c."""
     periods = [1] * len(components)
-    for e in expr.atoms(sp.exp):
+    for f in expr.atoms(*_PHASES):
         for k, c in enumerate(components):
-            a = sp.expand(e.args[0]).coeff(c) / (sp.I * sp.pi)
-            if a.is_Rational:
-                periods[k] = math.lcm(periods[k], int(sp.Rational(a).q))
+            a = _rate(f, c)
+            if a is not None:
+                periods[k] = math.lcm(periods[k], int(a.q))
     return tuple(periods)
 
 
@@ -180,7 +191,7 @@ class _Unsupported(Exception):
 def z_form(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> ZForm:
     """d as numerator / (product of denominator factors), built by ring arithmetic, no expansion."""
     d = _opaque(sp.sympify(d))
-    periods = _phase_periods(d.rewrite(sp.exp) if d.has(sp.exp) else d, components)
+    periods = _phase_periods(d, components)
     z = tuple(sp.Dummy(f"z{k}") for k in range(len(components)))
     fixed = [_ZETA, _IMAG, *z, *components]
     others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key)
@@ -266,23 +277,25 @@ class _Converter:
             num = num * (-self.gen[_IMAG]) ** (imag[1] * k)
         return num, {key: (f, m * k) for key, (f, m) in factors.items()}
 
-    def _rate(self, arg: sp.Expr, unit: sp.Expr):
+    def _rate(self, f: sp.Expr):
+        """(component, a, exponent of z) when f's argument is exactly a pi omega_c (i a pi omega_c for exp)."""
+        unit = sp.I * sp.pi if isinstance(f, sp.exp) else sp.pi
         for c in self.components:
-            a = sp.cancel(arg / (unit * c))
-            if a.is_Rational and a != 0:
-                return c, sp.Rational(a), int(a * self.periods[self.components.index(c)])
+            a = _rate(f, c)
+            if a is not None and sp.expand(f.args[0] - a * unit * c) == 0:
+                return c, a, int(a * self.periods[self.components.index(c)])
         return None
 
     def _trig(self, e: sp.Expr):
         one = self.ring.one
         if isinstance(e, sp.exp):
-            found = self._rate(e.args[0], sp.I * sp.pi)
+            found = self._rate(e)
             if found is None:
                 raise _Unsupported("exp")
             c, _, k = found
             zc = self.z[c]
             return (zc**k, {}) if k >= 0 else (one, _as_factors(zc ** -k)[1])
-        found = self._rate(e.args[0], sp.pi)
+        found = self._rate(e)
         if found is None:
             raise _Unsupported(type(e).__name__)
         c, a, k = found
@@ -423,15 +436,8 @@ class ZeroSet:
 
 
 def _rates(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> list[int]:
-    """The integer rates a of every sinc(a pi omega), sin, cos and exp(i a pi omega) in d."""
-    rates = [1]
-    for f in d.atoms(sp.sinc, sp.sin, sp.cos, sp.exp):
-        arg = sp.expand(f.args[0] / (sp.I if isinstance(f, sp.exp) else 1))
-        for c in components:
-            a = arg.coeff(c) / sp.pi
-            if a.is_Rational and a != 0:
-                rates.append(abs(int(sp.Rational(a).p)))
-    return rates
+    """The numerators of the rates a of every sinc(a pi omega), sin, cos and exp(i a pi omega) in d."""
+    return [1] + [abs(int(a.p)) for f in d.atoms(*_PHASES) for c in components if (a := _rate(f, c)) is not None]
 
 
 def denominators(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> tuple[int, ...]:

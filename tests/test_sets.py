@@ -162,3 +162,15 @@ def test_json_round_trip_and_format():
 def test_membership_of_irrationals_and_zero():
     assert sets.member(((NONZERO,),), (0.37,)) and not sets.member(((NONZERO,),), (0,))
     assert not sets.member(((Classes(1, (0,)),),), (0.37,))
+
+
+def test_a_half_rate_identity_is_proved_not_left_unproved():
+    # sin^2(pi omega / 2) = (1 - cos(pi omega)) / 2 for every omega: the phase of the half rate
+    # needs z = exp(i pi omega / 2), so the period must come from sin and cos too, not only exp.
+    from derivations import zeros
+
+    d = sp.sin(sp.pi * omega / 2) ** 2 - (1 - sp.cos(sp.pi * omega)) / 2
+    found = zeros.zero_set(d, (omega,), N)
+    assert found.alternatives == ((ANY,),) and found.unproved == ()
+    wrong = sp.sin(sp.pi * omega / 2) ** 2 - (1 + sp.cos(sp.pi * omega)) / 2
+    assert zeros.zero_set(wrong, (omega,), N).alternatives != ((ANY,),)
