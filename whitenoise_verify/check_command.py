@@ -66,8 +66,8 @@ class Outcome:
     verdict: str
     reason: str
     holds_under: tuple
-    holds_exactly_on: object
-    holds_on_text: str | None
+    holds_exactly_on: list
+    holds_on_text: str
     latex: dict
     seconds: float
     expected: dict = field(default_factory=dict)
@@ -76,14 +76,12 @@ class Outcome:
         return f"{'torus, ' if self.torus else ''}{self.basis} basis"
 
     @property
-    def holds_on(self) -> str | None:
-        return self.holds_on_text or (self.holds_under[0] if self.holds_under else None)
+    def holds_on(self) -> str:
+        return self.holds_on_text
 
     def current(self) -> dict:
-        out = {"expected_verdict": self.verdict, "expected_condition": self.holds_on or ""}
-        if self.holds_exactly_on is not None:
-            out["expected_set"] = self.holds_exactly_on
-        return out
+        return {"expected_verdict": self.verdict, "expected_condition": self.holds_on,
+                "expected_set": self.holds_exactly_on}
 
     def changes(self) -> list[str]:
         """'what: recorded X, now Y' for each recorded expectation the verdict no longer meets."""
@@ -152,7 +150,7 @@ def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: d
         id=claim.id, text=text, basis=basis, torus=torus, spelling=spelling,
         understood=as_text(claim.statement), verdict=verdict.verdict, reason=verdict.reason,
         holds_under=tuple(verdict.holds_under), holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
-        holds_on_text=verdict.holds_on if verdict.holds_exactly_on else "nowhere", latex=forms,
+        holds_on_text=verdict.holds_on, latex=forms,
         seconds=time.perf_counter() - start, expected=expected or {})
 
 
@@ -161,11 +159,8 @@ def _statement_text(outcome: Outcome) -> str:
         f"statement   {outcome.understood}",
         f"            (read from {outcome.spelling} {outcome.text!r}; {outcome.where()})",
         f"verdict     {outcome.verdict}",
-        f"holds on    {outcome.holds_on or 'nowhere among the conditions tried'}",
-    ]
-    if outcome.holds_exactly_on is not None:
-        lines.append(f"exact set   {json.dumps(outcome.holds_exactly_on)}")
-    lines += [
+        f"holds on    {outcome.holds_on}",
+        f"exact set   {json.dumps(outcome.holds_exactly_on)}",
         f"reason      {outcome.reason}",
         f"LaTeX       {outcome.latex['statement']}",
         f"exact lhs   {outcome.latex['exact_lhs']}",

@@ -17,6 +17,7 @@ from statistics import NormalDist
 
 import sympy as sp
 
+from derivations import sets
 from derivations.claims.notation import A_r, E_P, E_P2, E_avg, R_m, S_m, Var_P
 from derivations.model import N, omega
 from derivations.statements.vocabulary import DELTA_R, DELTA_S
@@ -24,10 +25,8 @@ from derivations.statements.vocabulary import DELTA_R, DELTA_S
 _FIELDS = {E_P: ("mean", "E[P]"), E_P2: ("second_moment", "E[P^2]"), Var_P: ("variance", "Var P"),
            DELTA_R: ("residual_R", "Delta_R"), DELTA_S: ("residual_S", "Delta_S")}
 _PLACEHOLDERS = (E_P, E_P2, Var_P, A_r, E_avg, R_m, S_m)
-# Points tried outside the set, and inside it by the current checker's condition names.
+# Points tried outside the set where the statement holds exactly (one inside it is picked too).
 _OUTSIDE = (0.3, 0.5, 1.25, 2.0)
-_INSIDE = {"every real omega": 0.3, "omega != 0": 0.3, "4 omega a nonzero integer": 1.25,
-           "2 omega a nonzero integer": 1.5, "omega a nonzero integer": 2.0}
 
 
 @dataclass(frozen=True)
@@ -74,31 +73,13 @@ def _field(q) -> tuple[str, str]:
 
 
 def _in_set(w: float, holds_exactly_on) -> bool:
-    """Whether omega = w lies in the machine-readable set (one frequency component)."""
-    r = Fraction(str(w))
-    for alternative in holds_exactly_on:
-        element = alternative[0]
-        if element == "any" or (element == "nonzero" and r != 0):
-            return True
-        if isinstance(element, dict):
-            if r == 0:
-                if element.get("zero"):
-                    return True
-                continue
-            q = element["q"]
-            scaled = r * q
-            if scaled.denominator == 1 and scaled.numerator % q in element["r"]:
-                return True
-    return False
+    """Whether omega = w (read as the rational it is written as) lies in the machine-readable set."""
+    return sets.member(sets.from_json(holds_exactly_on), (Fraction(str(w)),))
 
 
 def _points(outcome) -> list[float]:
-    if outcome.holds_exactly_on is not None:
-        inside = [w for w in (2.0, 1.5, 1.25, 0.3, 1.75) if _in_set(w, outcome.holds_exactly_on)][:1]
-        outside = [w for w in _OUTSIDE if not _in_set(w, outcome.holds_exactly_on)][:2]
-    else:
-        inside = [_INSIDE[outcome.holds_under[0]]] if outcome.holds_under and outcome.holds_under[0] in _INSIDE else []
-        outside = [w for w in _OUTSIDE if w not in inside][:2]
+    inside = [w for w in (2.0, 1.5, 1.25, 0.3, 1.75) if _in_set(w, outcome.holds_exactly_on)][:1]
+    outside = [w for w in _OUTSIDE if not _in_set(w, outcome.holds_exactly_on)][:2]
     return sorted(set(inside + outside))
 
 
