@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from fractions import Fraction
 from itertools import combinations
 
 ANY = "any"
@@ -189,7 +190,7 @@ def words(alternatives, names: tuple[str, ...]) -> str:
         return "nowhere"
     if len(names) == 1:
         return " or ".join(element_words(a[0], names[0]) for a in alternatives)
-    if any(all(e == ANY for e in a) for a in alternatives):
+    if everywhere(alternatives):
         return "every real " + ", ".join(names)
     phrases = []
     for a in alternatives:
@@ -240,8 +241,6 @@ def latex(alternatives, names: tuple[str, ...]) -> str:
 
 def element_contains(e: Element, value) -> bool:
     """Whether the real ``value`` (a Fraction or int for rationals, a float otherwise) lies in e."""
-    from fractions import Fraction
-
     if e == ANY:
         return True
     if value == 0:
