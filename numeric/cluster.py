@@ -217,7 +217,7 @@ def dask_cluster(address: str, timeout: float = DASK_TIMEOUT_S):
         # A missing optional package is the environment's failure (exit 3), as for the surfaces extra.
         from whitenoise_io.exits import EnvironmentFailure
 
-        raise EnvironmentFailure(f"montecarlo --scheduler needs the optional extra: "
+        raise EnvironmentFailure("montecarlo --scheduler needs the optional extra: "
                                  "pip install 'whitenoise-verify[dask]' (module 'distributed' is missing)") from None
     try:
         client = Client(address, timeout=timeout, set_as_default=False)

@@ -37,6 +37,7 @@ class PointFile:
     path: str
     format: str  # "psa", "csv", "csv with header", "plain" or "npy"
     points: np.ndarray  # shape (N, d)
+    lines: tuple[int, ...] = ()  # each point's line in a text file (empty for .npy)
 
 
 def _decode(path: str, raw: bytes) -> str:
@@ -175,6 +176,12 @@ def read_sphere_points(path: str | Path, normalize: bool = False) -> PointFile:
                               f" has |x| = {float(norms[row])!r}, off the unit sphere by more than "
                               f"{SPHERE_TOLERANCE:g}; {hint}")
     return PointFile(str(path), kind, points / norms[:, None] if normalize else points)
+
+
+def read_space_points(path: str | Path) -> PointFile:
+    """Points (x, y, z) anywhere in space (near a mesh, say), in the formats and with the errors above."""
+    kind, points, lines = _read(path, 3)
+    return PointFile(str(path), kind, points, tuple(lines) if kind != "npy" else ())
 
 
 def read_point_sets(paths, reader, **options) -> tuple[list[PointFile], np.ndarray]:

@@ -146,3 +146,11 @@ def test_the_four_formats_read_the_same_mesh(tmp_path, suffix):
     assert mesh.area == pytest.approx(made.area, rel=1e-6)
     np.testing.assert_allclose(eigenbasis(mesh, 8).eigenvalues, eigenbasis(check_mesh(made.vertices, made.faces), 8)
                                .eigenvalues, rtol=1e-6)
+
+
+def test_binary_and_bom_point_files_read_as_the_rings_commands_read_them(sphere_dir, tmp_path, capsys):
+    # One reader (numeric.pointfiles) for every command: a binary file is a one-line error, not a traceback.
+    mesh = str(sphere_dir / "sphere.ply")
+    binary = tmp_path / "binary.txt"
+    binary.write_bytes(b"\x00\x01\x02 not points")
+    one_line_error(capsys, ["surface-rings", mesh, str(binary)], f"{binary}: a binary file")

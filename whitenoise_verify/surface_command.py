@@ -86,12 +86,13 @@ def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> in
     from numeric.surface import white_noise_sets
     from whitenoise_io import output_directory
 
-    from .surface_files import write_points
+    from numeric.pointfiles import format_points
+    from whitenoise_io import write_atomic
 
     out = output_directory(directory)
     triangles, barycentric = white_noise_sets(basis, seed, n_samples, sets)
     for i in range(sets):
-        write_points(out / f"points-{i:03d}.txt", positions(basis.mesh, triangles[i], barycentric[i]))
+        write_atomic(out / f"points-{i:03d}.txt", format_points(positions(basis.mesh, triangles[i], barycentric[i])))
     print(f"wrote {sets} area-uniform white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
     return EXIT_OK
 
@@ -137,17 +138,18 @@ def _located(mesh, files: list[str], tolerance: float):
 
     from numeric.mesh import locate
 
-    from .surface_files import point_lines, read_points
+    from numeric.pointfiles import read_space_points
 
     triangles, barycentric, sizes = [], [], []
     for path in tqdm(files, desc="point files", unit="file", file=sys.stderr, delay=1.0, disable=None):
-        points = read_points(path)
+        file = read_space_points(path)
+        points = file.points
         tri, bary, distance = locate(mesh, points)
         far = ~(distance <= tolerance * mesh.size)
         if far.any():
             k = int(np.flatnonzero(far)[0])
-            where = "row" if path.lower().endswith(".npy") else "line"
-            raise InvalidArgument(f"{path}:{where} {point_lines(path, points)[k]}: point {points[k].tolist()} is "
+            where = f"row {k}" if file.format == "npy" else f"line {file.lines[k]}"
+            raise InvalidArgument(f"{path}:{where}: point {points[k].tolist()} is "
                                   f"{distance[k]:.3g} from the mesh, more than --tolerance {tolerance:g} x the "
                                   f"mesh size {mesh.size:.4g}")
         triangles.append(tri)

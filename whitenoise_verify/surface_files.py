@@ -1,4 +1,4 @@
-"""Files of ``surface-rings``: a triangle mesh (OBJ, PLY, OFF, STL) and point files (x y z, CSV, .npy).
+"""The mesh file of ``surface-rings`` (OBJ, PLY, OFF, STL); its point files are read by ``numeric.pointfiles``.
 
 The mesh is read with meshio, which returns the file's vertices and index triples as
 written (STL's repeated corners merged), so a broken file is reported rather than
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from derivations.errors import InvalidArgument
-from whitenoise_io import EnvironmentFailure, write_atomic
+from whitenoise_io import EnvironmentFailure
 
 MESH_FORMATS = {".obj": "obj", ".ply": "ply", ".off": "off", ".stl": "stl"}
 
@@ -63,48 +63,3 @@ def read_mesh(path: str):
         return check_mesh(data.points, faces)
     except InvalidArgument as error:
         raise InvalidArgument(f"MESH={path!r}: {error}") from None
-
-
-def read_points(path: str) -> np.ndarray:
-    """Points (n, 3) of a file: 'x y z' or 'x,y,z' per line ('#' comments), or a .npy array of shape (n, 3)."""
-    file = Path(path)
-    if file.suffix.lower() == ".npy":
-        try:
-            array = np.load(file, allow_pickle=False)
-        except ValueError as error:
-            raise InvalidArgument(f"{path}: not a numeric .npy array ({error})") from None
-        if array.ndim != 2 or array.shape[1] != 3 or len(array) == 0 or not np.issubdtype(array.dtype, np.number):
-            raise InvalidArgument(f"{path}: array of shape {array.shape} and type {array.dtype} must be n >= 1 "
-                                  f"points with 3 coordinates")
-        bad = ~np.isfinite(array).all(axis=1)
-        if bad.any():
-            raise InvalidArgument(f"{path}: row {int(np.flatnonzero(bad)[0])} is not a finite point")
-        return array.astype(np.float64)
-    rows = []
-    for number, line in enumerate(file.read_text().splitlines(), start=1):
-        text = line.split("#", 1)[0].strip()
-        if not text:
-            continue
-        try:
-            values = [float(v) for v in text.replace(",", " ").split()]
-        except ValueError:
-            values = []
-        if len(values) != 3 or not np.isfinite(values).all():
-            raise InvalidArgument(f"{path}:{number}: {line.strip()!r} is not a point 'x y z' of finite numbers")
-        rows.append(values)
-    if not rows:
-        raise InvalidArgument(f"{path}: no points in the file")
-    return np.array(rows)
-
-
-def point_lines(path: str, points: np.ndarray) -> list[int]:
-    """The line number (1-based) of each point of a text file, or the row (0-based) of a .npy file."""
-    if Path(path).suffix.lower() == ".npy":
-        return list(range(len(points)))
-    return [number for number, line in enumerate(Path(path).read_text().splitlines(), start=1)
-            if line.split("#", 1)[0].strip()]
-
-
-def write_points(path: Path, points: np.ndarray) -> None:
-    """One point per line, 'x y z' with 17 significant digits (round-trips float64)."""
-    write_atomic(Path(path), "".join(f"{x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in points))
