@@ -44,7 +44,16 @@ def test_the_cache_can_be_turned_off(tmp_path, monkeypatch):
     assert not any(tmp_path.iterdir())
 
 
-def test_the_key_covers_the_derivation_source():
+def test_the_key_covers_the_derivation_source(tmp_path, monkeypatch):
     key = forms_cache.source_key()
     assert len(key) == 20 and key == forms_cache.source_key()
     assert key in forms_cache.path().name
+    # A copy of the package with one byte changed in one module gets another key, hence another file.
+    import shutil
+
+    copy = tmp_path / "derivations"
+    shutil.copytree(forms_cache._ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(forms_cache, "_ROOT", copy)
+    assert forms_cache.source_key() == key
+    (copy / "sets.py").write_text((copy / "sets.py").read_text() + "\n")
+    assert forms_cache.source_key() != key

@@ -63,6 +63,13 @@ def test_quarter_integers_are_in_the_computed_set(claim_id):
         assert not sets.member(found, (w,)), w
 
 
+@pytest.mark.parametrize("w", [Fraction(1, 4) + Fraction(1, 1000), Fraction(3, 4) - Fraction(1, 10**6), Fraction(1, 2)])
+def test_just_outside_the_quarter_classes_the_residuals_differ(w):
+    # Next to 1/4 and 3/4, and at 1/2 (in 1/4 Z but not in the set), Eq. 6 is not the real residual.
+    real, printed = _at(step_residual("real", "R"), N=3, omega=w), _at(EQ6_RESIDUAL, N=3, omega=w)
+    assert abs(real - printed) > mpmath.mpf(10) ** -20
+
+
 TORUS_ONE_INTEGER = [(Fraction(1), Fraction(37, 100)), (Fraction(1, 3), Fraction(5)), (Fraction(-2), 0.8660254)]
 
 
