@@ -86,8 +86,7 @@ def derive_forms(claim: Claim) -> dict:
     threshold = residual_threshold(*claim.drops) if claim.drops else None
     cases = None
     if claim.cases is not None:
-        d = sp.expand(claim.difference().doit(), log=False)
-        cases = [case.reduce(d) for case in claim.cases]
+        cases = claim.case_expressions(sp.expand(claim.difference().doit(), log=False))
     return {"sides": claim.sides(), "cases": cases, "rebuilt": _equation_text(rebuilt),
             "rebuilt_latex": _equation_latex(rebuilt), "statement": _equation_text(claim.statement),
             "statement_latex": _equation_latex(claim.statement), "threshold": _threshold_text(threshold)}
@@ -100,9 +99,7 @@ def derived_forms() -> dict[str, dict]:
         forms = {c.id: derive_forms(c) for c in claims()}
         forms_cache.store(forms)
     for claim in claims():
-        claim.__dict__.setdefault("_exact_sides", forms[claim.id]["sides"])
-        if forms[claim.id]["cases"] is not None:
-            claim.__dict__.setdefault("_case_expressions", forms[claim.id]["cases"])
+        claim.adopt(forms[claim.id]["sides"], forms[claim.id]["cases"])
     return forms
 
 

@@ -93,6 +93,18 @@ class Claim:
         lhs, rhs = self.sides()
         return lhs - rhs
 
+    def case_expressions(self, d: sp.Expr) -> list[list[sp.Expr]]:
+        """For a claim with its own cases: the expressions each case needs to vanish (derived once)."""
+        if "_case_expressions" not in self.__dict__:
+            self.__dict__["_case_expressions"] = [case.reduce(d) for case in self.cases]
+        return self.__dict__["_case_expressions"]
+
+    def adopt(self, sides: tuple[sp.Expr, sp.Expr], case_expressions: list | None = None) -> None:
+        """Take derived forms computed before (``forms_cache``) instead of deriving them again."""
+        self.__dict__.setdefault("_exact_sides", tuple(sides))
+        if case_expressions is not None:
+            self.__dict__.setdefault("_case_expressions", case_expressions)
+
 
 @dataclass(frozen=True)
 class Verdict:
@@ -174,9 +186,7 @@ def _log_free(d: sp.Expr) -> sp.Expr:
 
 
 def _case_set(claim: Claim, d: sp.Expr) -> zeros.ZeroSet:
-    # The reduced expressions are derived forms: the report may have them from its cache.
-    reduced = claim.__dict__.get("_case_expressions") or [case.reduce(d) for case in claim.cases]
-    holding = [case.alternative for case, cases in zip(claim.cases, reduced)
+    holding = [case.alternative for case, cases in zip(claim.cases, claim.case_expressions(d))
                if all(identities.vanishes_off_zero(e) for e in cases)]
     return zeros.ZeroSet(sets.simplify(holding), 0, (), ())
 
