@@ -19,8 +19,8 @@ from functools import cache
 import sympy as sp
 from sympy.utilities.iterables import multiset_partitions
 
-from .errors import check_basis, check_moment
-from .model import N, x
+from whitenoise_verify.derivations.errors import check_basis, check_moment
+from whitenoise_verify.derivations.model import N, x
 
 omega_nonzero = sp.Symbol("omega", real=True, nonzero=True)
 """The frequency of route 2: its forms divide by omega."""

@@ -14,8 +14,8 @@ from functools import cache
 
 import sympy as sp
 
-from .induction import moments_of_sum
-from .model import N, n
+from whitenoise_verify.derivations.induction import moments_of_sum
+from whitenoise_verify.derivations.model import N, n
 
 kappa = sp.Symbol("kappa", positive=True)
 """E f^4 (real f) or E |f|^4 (complex f) under the sampling measure."""
@@ -39,7 +39,7 @@ def _complex_moment(idx: tuple[int, ...]) -> sp.Expr:
 
 def _check_kind(kind: str) -> str:
     if kind not in KINDS:
-        from .errors import InvalidArgument
+        from whitenoise_verify.derivations.errors import InvalidArgument
 
         raise InvalidArgument(f"kind={kind!r} is not known; allowed: 'real', 'complex'")
     return kind

@@ -13,7 +13,7 @@ from functools import cache
 
 import sympy as sp
 
-from .model import N, omega
+from whitenoise_verify.derivations.model import N, omega
 
 _z = sp.Dummy("z")
 _bounded = sp.Dummy("b")

@@ -26,8 +26,8 @@ from typing import Callable
 
 import sympy as sp
 
-from .errors import check_basis, check_moment
-from .model import N, n, omega, one_sample_moment
+from whitenoise_verify.derivations.errors import check_basis, check_moment
+from whitenoise_verify.derivations.model import N, n, omega, one_sample_moment
 
 Order = tuple[int, ...]
 OneTermMoment = Callable[[Order], sp.Expr]

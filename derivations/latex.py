@@ -12,10 +12,10 @@ import re
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
-from .claims.notation import A_r, Delta_rem, E_avg, E_P, E_P2, R_m, S_m, Var_P
-from .model import omega
-from .quantities import residual_threshold
-from .report import Row, rows
+from whitenoise_verify.derivations.claims.notation import A_r, Delta_rem, E_avg, E_P, E_P2, R_m, S_m, Var_P
+from whitenoise_verify.derivations.model import omega
+from whitenoise_verify.derivations.quantities import residual_threshold
+from whitenoise_verify.derivations.report import Row, rows
 
 _WIDTH = 120  # characters of LaTeX source per displayed line: about a line of A4 in 10 pt
 _SYMBOLS = {Delta_rem: r"\Delta_{\mathrm{rem}}", sp.Symbol("epsilon", positive=True): r"\varepsilon"}
@@ -53,7 +53,7 @@ def latex(expr: sp.Expr) -> str:
 
 def abbreviate(expr: sp.Expr) -> sp.Expr:
     """sinc(k pi omega) -> s_k (and sinc(k pi omega_i) -> s_k^(i) on the torus)."""
-    from .torus import omega1, omega2
+    from whitenoise_verify.derivations.torus import omega1, omega2
 
     def short(arg):
         for frequency, mark in ((omega, ""), (omega1, "^{(1)}"), (omega2, "^{(2)}")):
@@ -198,7 +198,7 @@ def _provenance() -> str:
 
 def document() -> tuple[str, dict[str, str]]:
     """derivation.tex, and one snippet per claim keyed by its file name (eq05.tex, ...)."""
-    from .claims import claims
+    from whitenoise_verify.derivations.claims import claims
 
     table = rows()
     by_id = {c.id: c for c in claims()}

@@ -17,7 +17,7 @@ from functools import cache
 
 import sympy as sp
 
-from .errors import check_basis
+from whitenoise_verify.derivations.errors import check_basis
 
 N = sp.Symbol("N", integer=True, positive=True)
 """Number of samples in one run."""

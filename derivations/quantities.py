@@ -10,9 +10,9 @@ from functools import cache
 
 import sympy as sp
 
-from .errors import InvalidArgument, check_basis, check_moment
-from .induction import large_omega_limit, moments_of_sum, partial_moment
-from .model import K, N, n, omega
+from whitenoise_verify.derivations.errors import InvalidArgument, check_basis, check_moment
+from whitenoise_verify.derivations.induction import large_omega_limit, moments_of_sum, partial_moment
+from whitenoise_verify.derivations.model import K, N, n, omega
 
 epsilon = sp.Symbol("epsilon", positive=True)
 """Tolerance on an accumulated residual (``residual_threshold``)."""

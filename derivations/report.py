@@ -18,10 +18,10 @@ from importlib import resources
 
 import sympy as sp
 
-from . import forms_cache, sets
-from .claims import claims
-from .quantities import residual_threshold
-from .verdicts import Claim, Verdict, check
+from whitenoise_verify.derivations import forms_cache, sets
+from whitenoise_verify.derivations.claims import claims
+from whitenoise_verify.derivations.quantities import residual_threshold
+from whitenoise_verify.derivations.verdicts import Claim, Verdict, check
 
 
 @dataclass(frozen=True)
@@ -58,7 +58,7 @@ class Row:
 
 
 def expected_verdicts() -> dict[str, dict]:
-    text = resources.files("derivations.claims").joinpath("expected_verdicts.json").read_text()
+    text = resources.files(f"{__package__}.claims").joinpath("expected_verdicts.json").read_text()
     return json.loads(text)
 
 

@@ -13,7 +13,7 @@ from functools import cache
 
 import sympy as sp
 
-from .errors import InvalidArgument
+from whitenoise_verify.derivations.errors import InvalidArgument
 
 t = sp.Symbol("t", real=True)
 phi = sp.Symbol("phi", real=True)

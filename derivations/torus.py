@@ -13,9 +13,9 @@ from functools import cache
 
 import sympy as sp
 
-from .errors import InvalidArgument
-from .induction import moments_of_sum
-from .model import N, expect_one_sample, n, x
+from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.derivations.induction import moments_of_sum
+from whitenoise_verify.derivations.model import N, expect_one_sample, n, x
 
 omega1, omega2 = sp.symbols("omega_1 omega_2", real=True)
 x1, x2 = sp.symbols("x_1 x_2", real=True)

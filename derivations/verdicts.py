@@ -16,8 +16,8 @@ from typing import Callable
 
 import sympy as sp
 
-from . import identities, sets, zeros
-from .model import K, N, omega, x
+from whitenoise_verify.derivations import identities, sets, zeros
+from whitenoise_verify.derivations.model import K, N, omega, x
 
 EXACT = "exact"
 EXACT_UNDER_CONDITION = "exact under condition"

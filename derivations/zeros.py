@@ -28,8 +28,8 @@ from functools import cache
 
 import sympy as sp
 
-from . import sets
-from .sets import NONZERO, Classes
+from whitenoise_verify.derivations import sets
+from whitenoise_verify.derivations.sets import NONZERO, Classes
 
 _NUMERIC_TOLERANCE = 1e-9
 
@@ -536,7 +536,7 @@ def _proved(pattern, combo) -> bool:
         # Phases not of the form exp(i a pi omega) with a rational (e.g. exp(2 pi i omega x)):
         # with every component free, cancelling after the exponential rewrite still decides zero.
         if all(s.kind == "free" for s in combo):
-            from .identities import vanishes_off_zero  # noqa: PLC0415
+            from whitenoise_verify.derivations.identities import vanishes_off_zero  # noqa: PLC0415
 
             return vanishes_off_zero(_opaque(pattern.d))
         return False
@@ -615,7 +615,7 @@ class _LeadingScreen:
 def large_N_zero_at(pattern, states: tuple[State, ...], n_symbol: sp.Symbol) -> bool:
     """lim_{N -> oo} d = 0 identically at the states: the reduced numerator has the lower degree in N."""
     if not pattern.free:
-        from .identities import large_N_value  # noqa: PLC0415  (constants only: the plain limit)
+        from whitenoise_verify.derivations.identities import large_N_value  # noqa: PLC0415  (constants only: the plain limit)
 
         value = large_N_value(_opaque(pattern.d))
         return value is not None and sp.simplify(value) == 0

@@ -8,10 +8,10 @@ from functools import cache
 import mpmath
 import sympy as sp
 
-import derivations
-from derivations import N, omega
+from whitenoise_verify import derivations
+from whitenoise_verify.derivations import N, omega
 
-from . import validation
+from whitenoise_verify.numeric import validation
 
 _QUANTITIES = {
     "mean": derivations.mean_power,

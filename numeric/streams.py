@@ -4,8 +4,8 @@ Every Monte Carlo stream of the project comes from here, so a result records the
 and key that reproduce it and two purposes never share a stream.  Keys in use:
 (N, block) Monte Carlo blocks; (1, N, repetition) band point sets; (2, N, K) spectrum
 figure; (3, N, block) sphere blocks; (4, N, K) sphere degree rings; (5, N, tag) torus
-point sets; (6, N, block) pooled blocks (``numeric.pooled``); (7, N, block) torus
-frequency-vector blocks (``numeric.torus_vectors``);
+point sets; (6, N, block) pooled blocks (``numeric.montecarlo.pooled``); (7, N, block) torus
+frequency-vector blocks (``numeric.montecarlo.torus_vectors``);
 tag 10, point sets from users (issue 10): (10, 0, N, K) the white-noise
 anisotropy band of ``torus-rings --plot``, (10, 1, N, tag) ``sphere-rings --generate``,
 (10, 2, N, K) the band of ``sphere-rings --plot``, (10, 3, ...) the tests' own sets;

@@ -10,7 +10,7 @@ import numbers
 
 import numpy as np
 
-from derivations.errors import InvalidArgument, check_basis
+from whitenoise_verify.derivations.errors import InvalidArgument, check_basis
 
 MEMORY_LIMIT_BYTES = 1 << 30
 """Peak memory the numeric kernels may plan for (1 GiB)."""

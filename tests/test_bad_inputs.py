@@ -19,12 +19,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import derivations.latex
-import derivations.report
-from derivations import InvalidArgument
-from numeric import exact_value, grid_periodogram, periodogram
-from numeric import validation
-from whitenoise_verify.cli import main
+from whitenoise_verify.derivations import latex, report
+from whitenoise_verify.derivations import InvalidArgument
+from whitenoise_verify.numeric import exact_value, grid_periodogram, periodogram
+from whitenoise_verify.numeric import validation
+from whitenoise_verify.commands.cli import main
 
 USAGE, ENVIRONMENT, INTERNAL = 2, 3, 4
 
@@ -224,7 +223,7 @@ def _disk_full(self, data):
 
 
 def test_full_disk_under_latex_is_exit_3_naming_the_file_not_the_temporary(workdir, monkeypatch, capsys):
-    monkeypatch.setattr(derivations.latex, "document", _small_document())
+    monkeypatch.setattr(latex, "document", _small_document())
     monkeypatch.setattr(pathlib.Path, "write_bytes", _disk_full)
     assert main(["latex", "-o", "out"]) == ENVIRONMENT
     line = _one_error_line(capsys.readouterr().err)
@@ -240,9 +239,9 @@ class _FigureOnAFullDisk:
 
 
 def test_full_disk_under_plot_is_exit_3(workdir, monkeypatch, capsys):
-    import numeric.plots
+    from whitenoise_verify.numeric.plots import figures
 
-    monkeypatch.setattr(numeric.plots, "figures", lambda seed: [("radial-mean-anisotropy", _FigureOnAFullDisk())])
+    monkeypatch.setattr(figures, "figures", lambda seed: [("radial-mean-anisotropy", _FigureOnAFullDisk())])
     assert main(["plot", "-o", "out"]) == ENVIRONMENT
     assert "out/radial-mean-anisotropy.png: No space left on device" in _one_error_line(capsys.readouterr().err)
     assert list((workdir[0] / "out").iterdir()) == []
@@ -261,20 +260,20 @@ def tiny_tmpfs(tmp_path):
 
 
 def test_really_full_disk_is_exit_3_and_leaves_no_hidden_file(tiny_tmpfs, monkeypatch, capsys):
-    monkeypatch.setattr(derivations.latex, "document", _small_document(200_000))
+    monkeypatch.setattr(latex, "document", _small_document(200_000))
     assert main(["latex", "-o", str(tiny_tmpfs / "out")]) == ENVIRONMENT
     assert "derivation.tex: No space left on device" in _one_error_line(capsys.readouterr().err)
     assert list((tiny_tmpfs / "out").iterdir()) == []
 
 
 def test_out_of_memory_is_exit_3(monkeypatch, capsys):
-    monkeypatch.setattr(derivations.report, "rows", lambda: np.empty((2**30, 2**20)))  # 8 PiB: malloc refuses
+    monkeypatch.setattr(report, "rows", lambda: np.empty((2**30, 2**20)))  # 8 PiB: malloc refuses
     assert main(["symbolic"]) == ENVIRONMENT
     assert "error: out of memory" in _one_error_line(capsys.readouterr().err)
 
 
 def test_missing_optional_package_is_exit_3(workdir, monkeypatch, capsys):
-    monkeypatch.delitem(sys.modules, "numeric.plots")
+    monkeypatch.delitem(sys.modules, "whitenoise_verify.numeric.plots.figures")
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # as if matplotlib were not installed
     assert main(["plot", "-o", "out"]) == ENVIRONMENT
     assert "the Python package 'matplotlib' is not installed" in _one_error_line(capsys.readouterr().err)
@@ -282,7 +281,7 @@ def test_missing_optional_package_is_exit_3(workdir, monkeypatch, capsys):
 
 
 def test_a_bug_is_exit_4_with_its_traceback_never_1(monkeypatch, capsys):
-    monkeypatch.setattr(derivations.report, "rows", lambda: 1 / 0)
+    monkeypatch.setattr(report, "rows", lambda: 1 / 0)
     assert main(["symbolic"]) == INTERNAL
     err = capsys.readouterr().err
     assert "Traceback" in err and "ZeroDivisionError" in err

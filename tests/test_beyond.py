@@ -4,15 +4,14 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import N
-from derivations.expansion import pattern_partial
-from derivations.general import (
-    cross, general_covariance, general_mean_power, general_second_moment, general_variance, kappa, rho,
-)
-from derivations.sphere import check_degree_order, cross_fourth_moment, harmonic, kappa_lm, phi, sphere_expect, t
-from numeric.sphere import (
-    degree_rings, exact_variance, expected_ring_variance, harmonic_values, simulate_modes,
-)
+from whitenoise_verify.derivations import N
+from whitenoise_verify.derivations.expansion import pattern_partial
+from whitenoise_verify.derivations.general import (cross, general_covariance, general_mean_power,
+    general_second_moment, general_variance, kappa, rho)
+from whitenoise_verify.derivations.sphere import (check_degree_order, cross_fourth_moment, harmonic, kappa_lm,
+    phi, sphere_expect, t)
+from whitenoise_verify.numeric.pointsets.sphere import (degree_rings, exact_variance, expected_ring_variance,
+    harmonic_values, simulate_modes)
 
 
 def test_general_theorem_forms():

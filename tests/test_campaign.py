@@ -9,14 +9,14 @@ from contextlib import redirect_stdout
 
 import pytest
 
-from numeric.campaign import holm
-from whitenoise_verify.cli import main
+from whitenoise_verify.numeric.montecarlo.campaign import holm
+from whitenoise_verify.commands.cli import main
 
 
 def test_montecarlo_text_summary_and_verbose_table(capsys):
     """Plumbing, at a tiny size through the report functions: a header row, the summary, --verbose."""
-    from numeric.campaign import run_campaign
-    from whitenoise_verify.montecarlo_report import text
+    from whitenoise_verify.numeric.montecarlo.campaign import run_campaign
+    from whitenoise_verify.commands.montecarlo_report import text
 
     result = run_campaign(seed=1, base_runs=30, beyond=False)
     short, full = text(result), text(result, verbose=True)
@@ -26,9 +26,9 @@ def test_montecarlo_text_summary_and_verbose_table(capsys):
 
 
 def test_workers_above_cpu_count_warn_and_cap():
-    from whitenoise_verify.montecarlo_command import _local_workers
+    from whitenoise_verify.commands.montecarlo import _local_workers
 
-    import numeric.cluster as cluster
+    import whitenoise_verify.numeric.montecarlo.cluster as cluster
     assert _local_workers(cluster.cpu_count() + 3) == cluster.cpu_count()
 
 
@@ -113,7 +113,7 @@ def test_every_check_reports_estimate_se_z_and_resolution(campaign):
 
 def test_a_wrong_exact_value_would_be_rejected():
     """The family test can fail: shift one true check's value by 20 standard errors."""
-    from numeric.campaign import Check
+    from whitenoise_verify.numeric.montecarlo.campaign import Check
 
     true = [Check("exact", "E[P]", "mean", "complex", 64, 0.3, 1.0, 1.0, 1.0 + 0.001 * i, 0.01) for i in range(50)]
     shifted = dataclasses.replace(true[0], tested=true[0].tested + 20 * true[0].se)
@@ -142,8 +142,8 @@ def test_montecarlo_usage_errors(argv, needle):
 
 
 def test_budget_plans_at_least_the_minimum_and_says_so():
-    from numeric.campaign import minimum_runs
-    from whitenoise_verify.bench import plan_runs
+    from whitenoise_verify.numeric.montecarlo.campaign import minimum_runs
+    from whitenoise_verify.numeric.montecarlo.planning import plan_runs
 
     runs, note = plan_runs(1, 1)
     assert runs == minimum_runs() and "minimum" in note
@@ -155,9 +155,9 @@ def test_minimum_runs_rejects_every_control_with_the_margin():
     """At the derived minimum each control that scales with --runs clears z_crit + margin (pilot seed)."""
     import numpy as np
 
-    import derivations
-    from numeric.campaign import (CONTROLS, FAMILY_BOUND, OMEGAS, POWER_MARGIN, _control_checks, critical_z,
-                                  default_runs, minimum_runs, result_from_moments, simulate)
+    from whitenoise_verify import derivations
+    from whitenoise_verify.numeric.montecarlo.campaign import (CONTROLS, FAMILY_BOUND, OMEGAS, POWER_MARGIN,
+        _control_checks, critical_z, default_runs, minimum_runs, result_from_moments, simulate)
 
     base = minimum_runs()
     runs = default_runs(4, base)

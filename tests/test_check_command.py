@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from whitenoise_verify.cli import main
+from whitenoise_verify.commands.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples" / "claims.toml"
@@ -147,7 +147,7 @@ def test_check_runs_without_the_numeric_layer():
     import subprocess
     import sys
 
-    code = ("import sys; from whitenoise_verify.cli import main; main(['check', 'E[P] = 1']); "
-            "print(sorted(m for m in ('numpy', 'numeric', 'matplotlib') if m in sys.modules))")
+    code = ("import sys; from whitenoise_verify.commands.cli import main; main(['check', 'E[P] = 1']); "
+            "print(sorted(m for m in ('numpy', 'whitenoise_verify.numeric', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"

@@ -5,11 +5,11 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations import VERDICTS, N, check, claims, omega, sets
-from derivations.claims import DuplicateClaim, _registry
-from derivations.claims.notation import A_r, REAL, Var_P, COMPLEX
-from derivations.identities import vanishes_off_zero
-from derivations.report import expected_verdicts
+from whitenoise_verify.derivations import VERDICTS, N, check, claims, omega, sets
+from whitenoise_verify.derivations.claims import DuplicateClaim, _registry
+from whitenoise_verify.derivations.claims.notation import A_r, REAL, Var_P, COMPLEX
+from whitenoise_verify.derivations.identities import vanishes_off_zero
+from whitenoise_verify.derivations.report import expected_verdicts
 
 CLAIMS = {c.id: c for c in claims()}
 REQUIRED = ["eq1", "base_R1", "eq5", "eq6", "eq7", "eq8", "eq10", "eq11", "eq12", "eq13", "eq16",

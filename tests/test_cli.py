@@ -6,19 +6,20 @@ import sys
 
 import pytest
 
-import derivations.report
-from whitenoise_verify.cli import main
+from whitenoise_verify import derivations
+from whitenoise_verify.derivations import report
+from whitenoise_verify.commands.cli import main
 
 
 @pytest.fixture(scope="module")
 def computed_rows():
-    return derivations.report.rows()
+    return report.rows()
 
 
 @pytest.fixture
 def rows_once(computed_rows, monkeypatch):
     """The checked rows computed once for the module (each computation takes seconds)."""
-    monkeypatch.setattr(derivations.report, "rows", lambda: list(computed_rows))
+    monkeypatch.setattr(report, "rows", lambda: list(computed_rows))
     return computed_rows
 
 
@@ -53,7 +54,7 @@ def test_symbolic_verbose_adds_statement_rebuilt_and_reason(capsys, rows_once):
 
 
 def test_holds_for_column_comes_from_one_place(monkeypatch, capsys, rows_once):
-    from whitenoise_verify import symbolic_report
+    from whitenoise_verify.commands import symbolic_report
 
     monkeypatch.setattr(symbolic_report, "holds_for", lambda row: f"<{row.id}>")
     assert main(["symbolic"]) == 0
@@ -65,27 +66,27 @@ def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys, computed_rows):
 
     tampered = [dataclasses.replace(r, expected_verdict="exact", expected_condition="every real omega")
                 if r.id == "eq12" else r for r in computed_rows]
-    monkeypatch.setattr(derivations.report, "rows", lambda: tampered)
+    monkeypatch.setattr(report, "rows", lambda: tampered)
     assert main(["symbolic"]) == 1
     out = capsys.readouterr().out
     assert "DIFFERS (recorded: exact, every real omega)" in out and "differ: eq12" in out
 
 
 def test_the_record_is_what_a_row_is_compared_with(monkeypatch):
-    recorded = derivations.report.expected_verdicts()
+    recorded = report.expected_verdicts()
     tampered = {**recorded, "eq12": {"verdict": "exact", "condition": "every real omega"}}
-    monkeypatch.setattr(derivations.report, "expected_verdicts", lambda: tampered)
+    monkeypatch.setattr(report, "expected_verdicts", lambda: tampered)
     eq12 = next(c for c in derivations.claims() if c.id == "eq12")
-    assert not derivations.report.row(eq12, tampered).matches
-    assert derivations.report.row(eq12, recorded).matches
+    assert not report.row(eq12, tampered).matches
+    assert report.row(eq12, recorded).matches
 
 
 def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, rows_once, monkeypatch):
-    from whitenoise_verify import montecarlo_command
+    from whitenoise_verify.commands import montecarlo as montecarlo_command
 
     # The plumbing of the main command, at the campaign's derived minimum (the full default
     # campaign runs once in the suite, in test_campaign.py).
-    from numeric.campaign import minimum_runs
+    from whitenoise_verify.numeric.montecarlo.campaign import minimum_runs
 
     minimum = minimum_runs()
     monkeypatch.setattr(montecarlo_command, "DEFAULT_RUNS", minimum)
@@ -102,7 +103,7 @@ def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, ro
 def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeypatch, capsys, rows_once):
     from types import SimpleNamespace
 
-    from whitenoise_verify import cli, montecarlo_command
+    from whitenoise_verify.commands import cli, montecarlo as montecarlo_command
 
     checks = [SimpleNamespace(ok=True, label="E[P]", basis="real", N=4)] * 9
     checks.append(SimpleNamespace(ok=False, label="Var P = 1 (control)", basis="complex", N=4))

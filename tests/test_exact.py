@@ -3,7 +3,7 @@
 import mpmath
 import pytest
 
-from numeric import exact_value
+from whitenoise_verify.numeric import exact_value
 
 
 @pytest.mark.parametrize("basis,mean_at_zero", [("complex", 1), ("real", 2)])

@@ -4,7 +4,7 @@ import pickle
 
 import sympy as sp
 
-from derivations import claims, forms_cache, report
+from whitenoise_verify.derivations import claims, forms_cache, report
 
 
 def test_a_cached_run_gives_the_same_rows_as_a_fresh_derivation(tmp_path, monkeypatch):

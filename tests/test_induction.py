@@ -9,12 +9,11 @@ import mpmath
 import pytest
 import sympy as sp
 
-from derivations.expansion import brute_force, omega_nonzero, pattern_partial
-from derivations.identities import vanishes_off_zero
-from derivations.induction import (
-    document_step, moment_step, moments_of_sum, partial_moment, step_residual, sum_moments, term_moment,
-)
-from derivations.model import N, n, omega
+from whitenoise_verify.derivations.expansion import brute_force, omega_nonzero, pattern_partial
+from whitenoise_verify.derivations.identities import vanishes_off_zero
+from whitenoise_verify.derivations.induction import (document_step, moment_step, moments_of_sum, partial_moment,
+    step_residual, sum_moments, term_moment)
+from whitenoise_verify.derivations.model import N, n, omega
 
 BASES = ["complex", "real"]
 MOMENTS = ["R", "S"]

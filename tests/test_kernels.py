@@ -7,9 +7,11 @@ import mpmath
 import numpy as np
 import pytest
 
-from numeric.kernels import (GRID_EPS, direct_periodogram, fractional_turns, grid_periodogram, naive_periodogram,
-                             periodogram)
-from numeric.lattice import LATTICE_EPS, plan_lattices
+from whitenoise_verify.numeric.spectra.grid import GRID_EPS, grid_periodogram
+from whitenoise_verify.numeric.spectra.direct import direct_periodogram, naive_periodogram
+from whitenoise_verify.numeric.spectra.phase import fractional_turns
+from whitenoise_verify.numeric.spectra.periodogram import periodogram
+from whitenoise_verify.numeric.spectra.lattice import LATTICE_EPS, plan_lattices
 
 OMEGAS = np.array([0.0, 1e-7, 0.3, 1.5, 7.0, 40.25, 1000.5, 12345678.9, 1e8 - 0.25, 1e8, 1e8 + 0.37])
 

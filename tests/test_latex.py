@@ -9,10 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from derivations import claims
-from derivations.latex import document, latex, snippet_name, text
-from whitenoise_verify import outputs
-from whitenoise_verify.cli import main
+from whitenoise_verify.derivations import claims
+from whitenoise_verify.derivations.latex import document, latex, snippet_name, text
+from whitenoise_verify.commands import outputs
+from whitenoise_verify.commands.cli import main
 
 
 @pytest.fixture(scope="module")
@@ -82,9 +82,9 @@ def test_latex_command_compiles_a_pdf_with_every_equation(tmp_path, capsys):
 @pytest.fixture
 def short_document(monkeypatch):
     """The latex command's output without the 10 s of building the real document."""
-    import derivations.latex
+    from whitenoise_verify.derivations import latex
 
-    monkeypatch.setattr(derivations.latex, "document", lambda: ("\\documentclass{article}", {"eq01.tex": "x"}))
+    monkeypatch.setattr(latex, "document", lambda: ("\\documentclass{article}", {"eq01.tex": "x"}))
 
 
 def test_pdf_request_without_tex_is_exit_3_and_removes_an_older_pdf(tmp_path, monkeypatch, capsys, short_document):
@@ -138,7 +138,7 @@ def test_unwritable_output_is_one_line_exit_2(tmp_path, command):
 
 @pytest.fixture(scope="module")
 def spectrum():
-    from numeric.plots import spectrum_figure
+    from whitenoise_verify.numeric.plots.figures import spectrum_figure
 
     return spectrum_figure(seed=0)
 

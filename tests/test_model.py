@@ -8,10 +8,8 @@ import mpmath
 import pytest
 import sympy as sp
 
-from derivations.model import (
-    basis_function, characteristic_function, cosine_transform, expect_one_sample, omega,
-    one_sample_moment, x,
-)
+from whitenoise_verify.derivations.model import (basis_function, characteristic_function, cosine_transform,
+    expect_one_sample, omega, one_sample_moment, x)
 
 FREQUENCIES = [sp.Integer(0), sp.Rational(3, 10), sp.Rational(1, 2), sp.Integer(1), sp.Rational(3, 2),
                sp.Integer(2), sp.Rational(-27, 10), sp.Rational(1, 4)]
@@ -73,7 +71,7 @@ def test_m_equals_n_seam_of_the_exponential():
 
 def test_half_integer_sinc_is_not_taken_from_sympy_k_over_2():
     """SymPy evaluates sinc(pi k/2) for integer k as if k were odd; our substitution must not."""
-    from derivations.quantities import at_half_integer_omega, at_integer_omega
+    from whitenoise_verify.derivations.quantities import at_half_integer_omega, at_integer_omega
 
     assert at_half_integer_omega(sp.sinc(2 * sp.pi * omega)) == 0
     assert at_half_integer_omega(sp.sinc(sp.pi * omega)) != 0

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from numeric import Moments, monte_carlo
-from numeric.campaign import Check, holm
-from numeric.exact import exact_value
-from numeric.montecarlo import simulate
+from whitenoise_verify.numeric import Moments, monte_carlo
+from whitenoise_verify.numeric.montecarlo.campaign import Check, holm
+from whitenoise_verify.numeric.exact import exact_value
+from whitenoise_verify.numeric.montecarlo.simulation import simulate
 
 
 def test_merged_moments_equal_the_moments_of_all_rows():

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from derivations.errors import InvalidArgument
-from numeric.pointfiles import format_points, read_plane_points, read_point_sets, read_sphere_points
+from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.numeric.pointsets.pointfiles import (format_points, read_plane_points, read_point_sets,
+    read_sphere_points)
 
 POINTS = np.array([[0.125, 0.5], [0.75, 0.0], [0.3333333333333333, 0.9999999999999999]])
 

@@ -10,12 +10,12 @@ import time
 import numpy as np
 import pytest
 
-from numeric import cluster
-from numeric.campaign import run_campaign
-from numeric.exact import exact_value
-from numeric.montecarlo import simulate
-from numeric.pooled import frequencies, simulate_pooled
-from whitenoise_verify.montecarlo_report import as_json
+from whitenoise_verify.numeric.montecarlo import cluster
+from whitenoise_verify.numeric.montecarlo.campaign import run_campaign
+from whitenoise_verify.numeric.exact import exact_value
+from whitenoise_verify.numeric.montecarlo.simulation import simulate
+from whitenoise_verify.numeric.montecarlo.pooled import frequencies, simulate_pooled
+from whitenoise_verify.commands.montecarlo_report import as_json
 
 QUANTITIES = (("mean", "mean_se"), ("second_moment", "second_moment_se"), ("variance", "variance_se"))
 
@@ -172,7 +172,7 @@ def test_huge_run_stays_bounded_and_a_signal_ends_it_and_its_workers(signum):
 def test_scheduler_without_the_dask_extra_names_the_extra_and_exits_3(monkeypatch, capsys):
     import builtins
 
-    from whitenoise_verify.cli import main
+    from whitenoise_verify.commands.cli import main
 
     real_import = builtins.__import__
 

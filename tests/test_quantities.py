@@ -7,10 +7,10 @@ import pytest
 import sympy as sp
 from hypothesis import given, strategies as st
 
-import derivations
-from derivations import K, N, omega
-from derivations.expansion import omega_nonzero, pattern_partial
-from numeric import exact_value
+from whitenoise_verify import derivations
+from whitenoise_verify.derivations import K, N, omega
+from whitenoise_verify.derivations.expansion import omega_nonzero, pattern_partial
+from whitenoise_verify.numeric import exact_value
 
 BASES = ["complex", "real"]
 

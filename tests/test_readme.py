@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from derivations.report import rows
-from whitenoise_verify import symbolic_report
+from whitenoise_verify.derivations.report import rows
+from whitenoise_verify.commands import symbolic_report
 
 README = (Path(__file__).resolve().parent.parent / "README.md").read_text()
 

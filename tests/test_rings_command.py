@@ -14,10 +14,10 @@ import warnings
 import numpy as np
 import pytest
 
-from numeric.pointfiles import format_points
-from numeric.rings import psa_layout, width_layout
-from numeric.streams import stream
-from whitenoise_verify.cli import main
+from whitenoise_verify.numeric.pointsets.pointfiles import format_points
+from whitenoise_verify.numeric.pointsets.rings import psa_layout, width_layout
+from whitenoise_verify.numeric.streams import stream
+from whitenoise_verify.commands.cli import main
 
 
 def psa_direct(point_sets: np.ndarray) -> dict:
@@ -133,7 +133,7 @@ def test_dc_ring_expectation_by_monte_carlo():
     exact) / SE must lie within 4 (one check, no family); the control drops the spread of
     the means (what counting only covariances would give) and must be rejected.
     """
-    from numeric.torus import white_ring
+    from whitenoise_verify.numeric.pointsets.torus import white_ring
 
     n, runs_k, reps = 16, 2, 20000
     kx, ky = np.meshgrid(np.arange(-1, 2), np.arange(-1, 2), indexing="ij")

@@ -11,10 +11,10 @@ import mpmath
 import pytest
 import sympy as sp
 
-from derivations import N, check, claims, mean_power, omega, sets, step_residual
-from derivations.claims.complex_basis import EQ6_RESIDUAL
-from derivations.sets import ANY, NONZERO, Classes
-from derivations.torus import omega1, omega2, torus_mean_power, torus_variance
+from whitenoise_verify.derivations import N, check, claims, mean_power, omega, sets, step_residual
+from whitenoise_verify.derivations.claims.complex_basis import EQ6_RESIDUAL
+from whitenoise_verify.derivations.sets import ANY, NONZERO, Classes
+from whitenoise_verify.derivations.torus import omega1, omega2, torus_mean_power, torus_variance
 
 CLAIMS = {c.id: c for c in claims()}
 
@@ -174,7 +174,7 @@ def test_membership_of_irrationals_and_zero():
 def test_a_half_rate_identity_is_proved_not_left_unproved():
     # sin^2(pi omega / 2) = (1 - cos(pi omega)) / 2 for every omega: the phase of the half rate
     # needs z = exp(i pi omega / 2), so the period must come from sin and cos too, not only exp.
-    from derivations import zeros
+    from whitenoise_verify.derivations import zeros
 
     d = sp.sin(sp.pi * omega / 2) ** 2 - (1 - sp.cos(sp.pi * omega)) / 2
     found = zeros.zero_set(d, (omega,), N)

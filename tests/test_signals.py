@@ -17,12 +17,12 @@ import pytest
 
 PRELUDE = """
 import os, sys, time
-import derivations.latex
-derivations.latex.document = lambda: ("\\\\documentclass{article}\\\\begin{document}x\\\\end{document}\\n",
+from whitenoise_verify.derivations import latex
+latex.document = lambda: ("\\\\documentclass{article}\\\\begin{document}x\\\\end{document}\\n",
                                       {"eq01.tex": "y\\n"})
 """
 SLOW_RENAME = """
-import whitenoise_io.files as files
+import whitenoise_verify.io.files as files
 publish = files._publish
 def slow_publish(temporary, path):
     open(os.environ["MARKER"], "w").write(temporary)
@@ -31,7 +31,7 @@ def slow_publish(temporary, path):
 files._publish = slow_publish
 """
 RUN = """
-from whitenoise_verify.cli import main
+from whitenoise_verify.commands.cli import main
 raise SystemExit(main(sys.argv[1:]))
 """
 FAKE_PDFLATEX = """#!/bin/sh
@@ -109,7 +109,7 @@ def test_signal_between_temporary_and_rename_leaves_no_hidden_file(sandbox, sign
 
 BIG_TABLE = """
 import sys
-import derivations.report as report
+import whitenoise_verify.derivations.report as report
 row = report.Row(id="eq1", equation="1", section="1", statement="F = " + "x" * 200, rebuilt="F = y",
                  conditions="", verdict="exact", reason="holds", holds_under=("every real omega",),
                  expected_verdict="exact", expected_condition="every real omega", statement_latex="F",

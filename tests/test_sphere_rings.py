@@ -8,14 +8,12 @@ import pytest
 import sympy as sp
 from scipy import special
 
-from derivations.sphere import cross_fourth_moment, harmonic, phi, t
-from numeric.pointfiles import format_points
-from numeric.sphere import (
-    degree_cross_moments, degree_modes, expected_ring_variance, measure_degrees,
-    real_harmonics, uniform_sphere_points, white_degree,
-)
-from numeric.streams import stream
-from whitenoise_verify.cli import main
+from whitenoise_verify.derivations.sphere import cross_fourth_moment, harmonic, phi, t
+from whitenoise_verify.numeric.pointsets.pointfiles import format_points
+from whitenoise_verify.numeric.pointsets.sphere import (degree_cross_moments, degree_modes,
+    expected_ring_variance, measure_degrees, real_harmonics, uniform_sphere_points, white_degree)
+from whitenoise_verify.numeric.streams import stream
+from whitenoise_verify.commands.cli import main
 
 
 def scipy_real_harmonic(l: int, m: int, theta: np.ndarray, azimuth: np.ndarray) -> np.ndarray:
@@ -73,7 +71,7 @@ def test_degree_ring_variance_by_monte_carlo():
     100000 repetitions; z within 4 (one check); the control Var/K, which ignores the
     covariances (12.5 % lower here), must be rejected.
     """
-    from numeric.sphere import exact_variance
+    from whitenoise_verify.numeric.pointsets.sphere import exact_variance
 
     n, reps = 2, 100000
     u = stream(2, 10, 3, n, 11).random((2, reps * n))

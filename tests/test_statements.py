@@ -5,13 +5,14 @@ import builtins
 import pytest
 import sympy as sp
 
-from derivations import InvalidArgument, N, omega
-from derivations.claims.notation import COMPLEX, REAL, A_r, E_P, E_P2, R_m, Var_P
-from derivations.model import K, n
-from derivations.statements import MAX_DEPTH, MAX_LENGTH, Context, as_text, statement_of, user_claim
-from derivations.statements.grammar import parser
-from derivations.statements.vocabulary import DELTA_R, TORUS_COMPLEX
-from derivations.torus import omega1, omega2
+from whitenoise_verify.derivations import InvalidArgument, N, omega
+from whitenoise_verify.derivations.claims.notation import COMPLEX, REAL, A_r, E_P, E_P2, R_m, Var_P
+from whitenoise_verify.derivations.model import K, n
+from whitenoise_verify.derivations.statements import (MAX_DEPTH, MAX_LENGTH, Context, as_text, statement_of,
+    user_claim)
+from whitenoise_verify.derivations.statements.grammar import parser
+from whitenoise_verify.derivations.statements.vocabulary import DELTA_R, TORUS_COMPLEX
+from whitenoise_verify.derivations.torus import omega1, omega2
 
 COMPLEX_BASIS, REAL_BASIS, TORUS = Context("complex"), Context("real"), Context("complex", torus=True)
 
@@ -140,7 +141,7 @@ def test_reading_never_evaluates_text(monkeypatch):
 
 
 def test_a_user_claim_is_a_claim_of_the_suite():
-    from derivations.verdicts import EXACT, Claim, check
+    from whitenoise_verify.derivations.verdicts import EXACT, Claim, check
 
     claim = user_claim("E[P] = 1 + (N-1)*sinc(pi*omega)^2", "complex")
     assert isinstance(claim, Claim) and (claim.id, claim.equation, claim.section) == ("user", "user", "user")
@@ -153,7 +154,7 @@ def test_a_user_claim_is_a_claim_of_the_suite():
 
 from hypothesis import given, settings, strategies as st  # noqa: E402
 
-from derivations.latex import DocumentPrinter  # noqa: E402
+from whitenoise_verify.derivations.latex import DocumentPrinter  # noqa: E402
 
 _LEAVES = st.sampled_from([N, K, omega, sp.pi, n, sp.Integer(2), sp.Integer(-3), sp.Rational(1, 4),
                            E_P(COMPLEX), E_P2(COMPLEX), Var_P(COMPLEX), R_m(n - 1), R_m(N), DELTA_R,
@@ -195,7 +196,7 @@ def test_latex_the_suite_prints_reads_back(lhs, rhs):
 
 
 def test_the_document_claims_in_the_vocabulary_read_back_from_their_latex():
-    from derivations.claims import claims
+    from whitenoise_verify.derivations.claims import claims
 
     printer, read = DocumentPrinter(), 0
     for claim in claims():

@@ -9,14 +9,14 @@ import pytest
 import sympy as sp
 import trimesh
 
-from derivations.sphere import cross_fourth_moment, kappa_lm
-from numeric.mesh import area_uniform, check_mesh, eigenbasis, interpolate, locate, operators, positions
-from numeric.sphere import expected_ring_variance
-from numeric.streams import stream
-from numeric.surface import (
-    bands, fourth_moments, kappas, monomial_mean, periodograms, quadratic_gram, reference, white_noise_sets,
-)
-from numeric.surface_checks import band_checks, decide, mode_checks
+from whitenoise_verify.derivations.sphere import cross_fourth_moment, kappa_lm
+from whitenoise_verify.numeric.surfaces.mesh import (area_uniform, check_mesh, eigenbasis, interpolate, locate,
+    operators, positions)
+from whitenoise_verify.numeric.pointsets.sphere import expected_ring_variance
+from whitenoise_verify.numeric.streams import stream
+from whitenoise_verify.numeric.surfaces.bands import (bands, fourth_moments, kappas, monomial_mean, periodograms,
+    quadratic_gram, reference, white_noise_sets)
+from whitenoise_verify.numeric.surfaces.checks import band_checks, decide, mode_checks
 
 
 def icosphere(subdivisions: int):
@@ -241,7 +241,7 @@ def test_bands_know_when_the_last_one_is_cut():
 def test_the_inertia_count_matches_a_dense_solve():
     import scipy.linalg
 
-    from numeric.mesh import eigenvalues_below
+    from whitenoise_verify.numeric.surfaces.mesh import eigenvalues_below
 
     mesh = icosphere(2)
     stiffness, mass = operators(mesh)
@@ -273,7 +273,7 @@ def test_an_eigenvalue_missed_by_lanczos_is_detected_and_solved_again(monkeypatc
 
 
 def test_white_envelope_spans_the_exact_spread_of_the_radial_mean():
-    from numeric.surface import white_envelope
+    from whitenoise_verify.numeric.surfaces.bands import white_envelope
 
     basis = eigenbasis(icosphere(2), 8)
     band_list = bands(basis, 1.0)
@@ -287,10 +287,10 @@ def test_white_envelope_spans_the_exact_spread_of_the_radial_mean():
 
 
 def test_periodograms_do_not_depend_on_the_chunking(monkeypatch):
-    import numeric.surface
+    from whitenoise_verify.numeric.surfaces import bands
 
     basis = eigenbasis(bumpy_sphere(), 5)
     triangles, barycentric = white_noise_sets(basis, 4, 13, 6)
     whole = periodograms(basis, triangles, barycentric)
-    monkeypatch.setattr(numeric.surface, "_CHUNK_VALUES", 5 * 7)  # 7 points a chunk: sets split across chunks
+    monkeypatch.setattr(bands, "_CHUNK_VALUES", 5 * 7)  # 7 points a chunk: sets split across chunks
     np.testing.assert_allclose(periodograms(basis, triangles, barycentric), whole, rtol=1e-12)

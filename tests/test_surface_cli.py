@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from derivations.errors import InvalidArgument
-from numeric.mesh import check_mesh
-from whitenoise_verify.cli import main
+from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.numeric.surfaces.mesh import check_mesh
+from whitenoise_verify.commands.cli import main
 
 TRIANGLE = "0 0 0\n1 0 0\n0 1 0\n"
 BAD_MESHES = [  # (file name, contents, words the one-line error must contain)
@@ -126,18 +126,18 @@ def test_check_passes_on_a_mesh_and_fails_with_wrong_kappas(sphere_dir, capsys, 
     assert report["ok"] and len(report["checks"]) == 6 * 4 + 1 + 2 + 1  # two complete bands, 3 and 3 of 5 modes
     assert [c["rejected"] for c in report["checks"] if c["expect"] == "fails"] == [True] * len(
         [c for c in report["checks"] if c["expect"] == "fails"])
-    import numeric.surface_checks
+    from whitenoise_verify.numeric.surfaces import checks
 
     # a wrong operator's moments (the Gaussian kappa = 3 for every mode): the true Var P checks must now fail
-    monkeypatch.setattr(numeric.surface_checks, "kappas", lambda basis: np.full(len(basis.eigenvalues), 3.0))
+    monkeypatch.setattr(checks, "kappas", lambda basis: np.full(len(basis.eigenvalues), 3.0))
     assert main(["surface-rings", mesh, "--modes", "6", "--check", "8000"]) == 1
     assert "REJECTED Var P" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("suffix", [".obj", ".ply", ".off", ".stl"])
 def test_the_four_formats_read_the_same_mesh(tmp_path, suffix):
-    from numeric.mesh import eigenbasis
-    from whitenoise_verify.surface_files import read_mesh
+    from whitenoise_verify.numeric.surfaces.mesh import eigenbasis
+    from whitenoise_verify.commands.surface_files import read_mesh
 
     made = trimesh.creation.icosphere(subdivisions=2)
     made.export(tmp_path / f"sphere{suffix}")

@@ -7,16 +7,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import N
-from derivations.general import general_variance, kappa
-from derivations.torus import (
-    TORUS_BASES, check_frequency_vector, check_torus_basis, complex_pair_covariance, omega1, omega2, pair_moments,
-    torus_mean_power, torus_variance,
-)
-from numeric.torus import (
-    _cos_cos_classes, averaged_periodogram, expected_ring_variance, measure_rings, read_points, ring_periodograms,
-    ring_vectors, white_noise_points, white_ring, write_points,
-)
+from whitenoise_verify.derivations import N
+from whitenoise_verify.derivations.general import general_variance, kappa
+from whitenoise_verify.derivations.torus import (TORUS_BASES, check_frequency_vector, check_torus_basis,
+    complex_pair_covariance, omega1, omega2, pair_moments, torus_mean_power, torus_variance)
+from whitenoise_verify.numeric.pointsets.torus import (_cos_cos_classes, averaged_periodogram,
+    expected_ring_variance, measure_rings, read_points, ring_periodograms, ring_vectors, white_noise_points,
+    white_ring, write_points)
 
 
 def test_complex_mean_is_the_product_of_the_1d_factors():

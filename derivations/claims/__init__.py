@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from functools import cache
 
-from ..verdicts import Claim
-from . import beyond, complex_basis, definitions, real_basis, runs, torus
+from whitenoise_verify.derivations.verdicts import Claim
+from whitenoise_verify.derivations.claims import beyond, complex_basis, definitions, real_basis, runs, torus
 
 
 class DuplicateClaim(ValueError):

@@ -9,10 +9,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq, Rational
 
-from ..general import general_mean_power, general_second_moment, general_variance, kappa
-from ..model import N, one_sample_moment
-from ..verdicts import Claim
-from .notation import A_r, COMPLEX, E_P, E_P2, REAL, Var_P, difference, exact_forms
+from whitenoise_verify.derivations.general import (general_mean_power, general_second_moment, general_variance,
+    kappa)
+from whitenoise_verify.derivations.model import N, one_sample_moment
+from whitenoise_verify.derivations.verdicts import Claim
+from whitenoise_verify.derivations.claims.notation import (A_r, COMPLEX, E_P, E_P2, REAL, Var_P, difference,
+    exact_forms)
 
 GENERAL_REAL, GENERAL_COMPLEX = sp.Symbol("general real"), sp.Symbol("general complex")
 _KIND = {GENERAL_REAL: "real", GENERAL_COMPLEX: "complex"}

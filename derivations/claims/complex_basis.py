@@ -5,11 +5,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq, Sum, cos, exp, pi, sin
 
-from ..induction import partial_moment, step_residual
-from ..model import N, basis_function, n, omega, x
-from ..quantities import mean_power, power_variance
-from ..verdicts import OMEGA_TO_INFINITY, Claim
-from .notation import EVERY_OMEGA, split_at_large_omega, COMPLEX, E_P, R_m, S_m, Var_P, Delta_rem, exact_forms
+from whitenoise_verify.derivations.induction import partial_moment, step_residual
+from whitenoise_verify.derivations.model import N, basis_function, n, omega, x
+from whitenoise_verify.derivations.quantities import mean_power, power_variance
+from whitenoise_verify.derivations.verdicts import OMEGA_TO_INFINITY, Claim
+from whitenoise_verify.derivations.claims.notation import (EVERY_OMEGA, split_at_large_omega, COMPLEX, E_P, R_m,
+    S_m, Var_P, Delta_rem, exact_forms)
 
 _j = sp.Symbol("j", integer=True, positive=True)
 _theta = 2 * pi * omega * x

@@ -12,13 +12,13 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq, Integral, Sum, cos, exp, pi, sin, sqrt
 
-from ..expansion import brute_force, omega_nonzero
-from ..model import N, omega
-from ..quantities import mean_power
-from ..sets import ANY
-from .notation import EVERY_OMEGA
-from ..verdicts import Case, Claim
-from .notation import COMPLEX, E_P, exact_forms
+from whitenoise_verify.derivations.expansion import brute_force, omega_nonzero
+from whitenoise_verify.derivations.model import N, omega
+from whitenoise_verify.derivations.quantities import mean_power
+from whitenoise_verify.derivations.sets import ANY
+from whitenoise_verify.derivations.claims.notation import EVERY_OMEGA
+from whitenoise_verify.derivations.verdicts import Case, Claim
+from whitenoise_verify.derivations.claims.notation import COMPLEX, E_P, exact_forms
 
 j = sp.Symbol("j", integer=True, positive=True)
 x = sp.IndexedBase("x", real=True)

@@ -10,10 +10,11 @@ from typing import Callable
 
 import sympy as sp
 
-from ..induction import large_omega_limit, partial_moment, step_residual
-from ..model import n
-from ..quantities import anisotropy, averaged_mean, mean_power, power_variance, second_moment
-from ..sets import ANY
+from whitenoise_verify.derivations.induction import large_omega_limit, partial_moment, step_residual
+from whitenoise_verify.derivations.model import n
+from whitenoise_verify.derivations.quantities import (anisotropy, averaged_mean, mean_power, power_variance,
+    second_moment)
+from whitenoise_verify.derivations.sets import ANY
 
 EVERY_OMEGA = ((ANY,),)
 """A stated domain: the document states the equation for every real omega."""

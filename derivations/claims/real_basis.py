@@ -5,13 +5,14 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq, Integral, KroneckerDelta, Rational, Sum, cos, pi, sqrt
 
-from ..induction import partial_moment, step_residual
-from ..model import N, expect_one_sample, n, x
-from ..quantities import mean_power, power_variance
-from ..sets import Classes
-from ..verdicts import OMEGA_TO_INFINITY, Case, Claim
-from .complex_basis import EQ6_RESIDUAL
-from .notation import split_at_large_omega, COMPLEX, E_P, REAL, R_m, S_m, Var_P, Delta_rem, exact_forms
+from whitenoise_verify.derivations.induction import partial_moment, step_residual
+from whitenoise_verify.derivations.model import N, expect_one_sample, n, x
+from whitenoise_verify.derivations.quantities import mean_power, power_variance
+from whitenoise_verify.derivations.sets import Classes
+from whitenoise_verify.derivations.verdicts import OMEGA_TO_INFINITY, Case, Claim
+from whitenoise_verify.derivations.claims.complex_basis import EQ6_RESIDUAL
+from whitenoise_verify.derivations.claims.notation import (split_at_large_omega, COMPLEX, E_P, REAL, R_m, S_m,
+    Var_P, Delta_rem, exact_forms)
 
 _j = sp.Symbol("j", integer=True, positive=True)
 m_index = sp.Symbol("m", integer=True, nonnegative=True)

@@ -5,10 +5,11 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq, Rational, log
 
-from ..model import K
-from ..quantities import anisotropy, at_integer_omega, averaged_mean
-from ..verdicts import Claim
-from .notation import difference, split_at_large_omega, COMPLEX, E_P, E_avg, REAL, A_r, exact_forms
+from whitenoise_verify.derivations.model import K
+from whitenoise_verify.derivations.quantities import anisotropy, at_integer_omega, averaged_mean
+from whitenoise_verify.derivations.verdicts import Claim
+from whitenoise_verify.derivations.claims.notation import (difference, split_at_large_omega, COMPLEX, E_P, E_avg,
+    REAL, A_r, exact_forms)
 
 _exact = exact_forms(None)
 

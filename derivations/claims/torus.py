@@ -5,11 +5,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Eq
 
-from ..general import general_variance, kappa
-from ..model import N
-from ..torus import expect_torus, omega1, omega2, torus_function, torus_mean_power, torus_variance
-from ..verdicts import Claim
-from .notation import E_P, Var_P, difference
+from whitenoise_verify.derivations.general import general_variance, kappa
+from whitenoise_verify.derivations.model import N
+from whitenoise_verify.derivations.torus import (expect_torus, omega1, omega2, torus_function, torus_mean_power,
+    torus_variance)
+from whitenoise_verify.derivations.verdicts import Claim
+from whitenoise_verify.derivations.claims.notation import E_P, Var_P, difference
 
 TORUS_COMPLEX, TORUS_COS_COS = sp.Symbol("torus complex"), sp.Symbol("torus cos-cos")
 _BASIS = {TORUS_COMPLEX: "complex", TORUS_COS_COS: "cos-cos"}

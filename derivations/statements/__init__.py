@@ -4,8 +4,8 @@
 like the document's, for ``derivations.verdicts.check``.  Needs ``lark``.
 """
 
-from .claim import as_text, user_claim
-from .grammar import MAX_DEPTH, MAX_LENGTH
-from .vocabulary import VOCABULARY, Context, statement_of
+from whitenoise_verify.derivations.statements.claim import as_text, user_claim
+from whitenoise_verify.derivations.statements.grammar import MAX_DEPTH, MAX_LENGTH
+from whitenoise_verify.derivations.statements.vocabulary import VOCABULARY, Context, statement_of
 
 __all__ = ["MAX_DEPTH", "MAX_LENGTH", "VOCABULARY", "Context", "as_text", "statement_of", "user_claim"]

@@ -7,12 +7,13 @@ from typing import Callable
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from ..claims.notation import A_r, E_P, E_P2, R_m, S_m, Var_P, difference, exact_forms
-from ..induction import step_residual
-from ..model import N, n, omega
-from ..torus import omega1, omega2, torus_moments
-from ..verdicts import PROBES, Claim
-from .vocabulary import DELTA_R, DELTA_S, TORUS_BASIS_SYMBOLS, Context, statement_of
+from whitenoise_verify.derivations.claims.notation import A_r, E_P, E_P2, R_m, S_m, Var_P, difference, exact_forms
+from whitenoise_verify.derivations.induction import step_residual
+from whitenoise_verify.derivations.model import N, n, omega
+from whitenoise_verify.derivations.torus import omega1, omega2, torus_moments
+from whitenoise_verify.derivations.verdicts import PROBES, Claim
+from whitenoise_verify.derivations.statements.vocabulary import (DELTA_R, DELTA_S, TORUS_BASIS_SYMBOLS, Context,
+    statement_of)
 
 _TORUS_BASIS = {symbol: name for name, symbol in TORUS_BASIS_SYMBOLS.items()}
 # Where a failing torus statement is shown failing (the 1D probes are the checker's own).

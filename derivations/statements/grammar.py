@@ -18,7 +18,7 @@ from functools import cache
 
 import lark
 
-from ..errors import InvalidArgument
+from whitenoise_verify.derivations.errors import InvalidArgument
 
 MAX_LENGTH = 1000  # characters: the document's longest statement is under 200
 MAX_DEPTH = 30  # nested (), [], {}: enough for any formula a person writes

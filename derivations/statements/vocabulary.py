@@ -16,11 +16,12 @@ import lark
 import sympy as sp
 from lark.visitors import Transformer_NonRecursive
 
-from ..claims.notation import COMPLEX, REAL, A_r, E_P, E_P2, R_m, S_m, Var_P
-from ..errors import InvalidArgument
-from ..model import K, N, n, omega
-from ..torus import omega1, omega2
-from .grammar import MAX_NUMBER_DIGITS, check_bounds, parse_tree, suite_marks
+from whitenoise_verify.derivations.claims.notation import COMPLEX, REAL, A_r, E_P, E_P2, R_m, S_m, Var_P
+from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.derivations.model import K, N, n, omega
+from whitenoise_verify.derivations.torus import omega1, omega2
+from whitenoise_verify.derivations.statements.grammar import (MAX_NUMBER_DIGITS, check_bounds, parse_tree,
+    suite_marks)
 
 DELTA_R, DELTA_S = sp.Symbol("Delta_R"), sp.Symbol("Delta_S")
 """The last step's residuals of R and of S (Eq. 6, 10, 16, 17): step_residual(basis, moment)."""

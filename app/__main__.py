@@ -1,0 +1,3 @@
+from whitenoise_verify.commands.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,121 @@
+"""``check --montecarlo``: seeded z-tests of a user's statement inside and outside the set where it holds.
+
+A statement about one quantity with a Monte Carlo estimate (E[P], E[P^2], Var P,
+Delta_R, Delta_S), entering linearly (a Q + b = 0), fixes at each point the value Q
+must take; that value is z-tested against the estimate from ``numeric.monte_carlo``
+at N samples, as the campaign does: each test must not reject where the exact
+statement holds, must reject where the difference is resolvable (more than the
+critical z plus 5 standard errors), and is reported as unresolved in between; the
+few tests form one Holm-Bonferroni family at the campaign's family-wise error rate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from fractions import Fraction
+from statistics import NormalDist
+
+import sympy as sp
+
+from whitenoise_verify.derivations import sets
+from whitenoise_verify.derivations.claims.notation import A_r, E_P, E_P2, E_avg, R_m, S_m, Var_P
+from whitenoise_verify.derivations.model import N, omega
+from whitenoise_verify.derivations.statements.vocabulary import DELTA_R, DELTA_S
+
+_FIELDS = {E_P: ("mean", "E[P]"), E_P2: ("second_moment", "E[P^2]"), Var_P: ("variance", "Var P"),
+           DELTA_R: ("residual_R", "Delta_R"), DELTA_S: ("residual_S", "Delta_S")}
+_PLACEHOLDERS = (E_P, E_P2, Var_P, A_r, E_avg, R_m, S_m)
+# Points tried outside the set where the statement holds exactly (one inside it is picked too).
+_OUTSIDE = (0.3, 0.5, 1.25, 2.0)
+
+
+@dataclass(frozen=True)
+class Tests:
+    checks: tuple
+    note: str
+    z_crit: float | None = None
+
+    @property
+    def ok(self) -> bool:
+        return all(c.ok for c in self.checks)
+
+    def text(self) -> str:
+        lines = [f"Monte Carlo {self.note}"]
+        for c in self.checks:
+            outcome = "rejected" if c.rejected else "not rejected"
+            agrees = "as it must" if c.ok else "CONTRADICTS the verdict"
+            lines.append(f"  {c.label}: exact {c.exact:.6g}, statement says {c.tested:.6g}, estimate "
+                         f"{c.estimate:.6g} +- {c.se:.2g}, z = {c.z:+.2f}: {outcome} (expected: {c.expect}), {agrees}")
+        return "\n".join(lines)
+
+    def as_json(self) -> dict:
+        checks = [{**asdict(c), "z": c.z, "p": c.p, "ok": c.ok} for c in self.checks]
+        return {"note": self.note, "z_crit": self.z_crit, "ok": self.ok, "checks": checks}
+
+
+def _quantity(claim) -> tuple[sp.Expr, sp.Expr, sp.Expr] | str:
+    """(Q, a, b) with the printed difference a Q + b, Q the one estimable quantity; else why there is none."""
+    d = sp.expand(claim.statement.lhs - claim.statement.rhs)
+    found = {f for f in d.atoms(sp.Function) if f.func in _FIELDS} | {s for s in (DELTA_R, DELTA_S) if d.has(s)}
+    others = {f for f in d.atoms(sp.Function) if f.func in _PLACEHOLDERS} - found
+    if len(found) != 1 or others:
+        return "needs exactly one of E[P], E[P^2], Var[P], Delta_R, Delta_S and no other quantity in the statement"
+    q = found.pop()
+    x = sp.Dummy("q")
+    linear = d.subs(q, x)
+    if sp.diff(linear, x, 2) != 0 or linear.free_symbols - {x, N, omega}:
+        return "needs the quantity to enter linearly, in N and omega only"
+    return q, sp.diff(linear, x), linear.subs(x, 0)
+
+
+def _field(q) -> tuple[str, str]:
+    return _FIELDS[q if isinstance(q, sp.Symbol) else q.func]
+
+
+def _in_set(w: float, holds_exactly_on) -> bool:
+    """Whether omega = w (read as the rational it is written as) lies in the machine-readable set."""
+    return sets.member(sets.from_json(holds_exactly_on), (Fraction(str(w)),))
+
+
+def _points(outcome) -> list[float]:
+    inside = [w for w in (2.0, 1.5, 1.25, 0.3, 1.75) if _in_set(w, outcome.holds_exactly_on)][:1]
+    outside = [w for w in _OUTSIDE if not _in_set(w, outcome.holds_exactly_on)][:2]
+    return sorted(set(inside + outside))
+
+
+def montecarlo_tests(claim, outcome, basis: str, n_samples: int, runs: int, seed: int) -> Tests:
+    import numpy as np
+
+    from whitenoise_verify.numeric import monte_carlo
+    from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, POWER_MARGIN, Check, holm
+
+    if outcome.torus:
+        return Tests((), "not run: torus statements have no Monte Carlo test here (the campaign tests the torus)")
+    found = _quantity(claim)
+    if isinstance(found, str):
+        return Tests((), f"not run: the Monte Carlo test {found}")
+    q, a, b = found
+    field, label = _field(q)
+    points = _points(outcome)
+    result = monte_carlo(basis, n_samples, np.array(points), runs=runs, seed=seed)
+    z_crit = -NormalDist().inv_cdf(ALPHA / len(points) / 2)
+    exact_q = claim.exact(q)
+    checks = []
+    for i, w in enumerate(points):
+        at = {N: n_samples, omega: sp.Rational(str(w))}
+        a0 = float(sp.N(a.subs(at), 30))
+        if a0 == 0:
+            continue
+        tested = -float(sp.N(b.subs(at), 30)) / a0
+        exact = float(sp.N(exact_q.subs(at), 30))
+        se = float(np.hypot(getattr(result, field + "_se")[i], 1e-12 * (1 + abs(exact))))
+        gap = abs(exact - tested)
+        expect = ("holds" if gap <= 1e-12 * (1 + abs(exact))
+                  else "fails" if gap >= (z_crit + POWER_MARGIN) * se else "unresolved")
+        checks.append(Check("check", f"{label} at N = {n_samples}, omega = {w:g}", field, basis, n_samples,
+                            w, exact, tested, float(getattr(result, field)[i]), se, expect=expect))
+    checks = holm(checks)
+    note = (f"({runs} runs of N = {n_samples}, {basis} basis, seed {seed}; {label} z-tested against the value "
+            f"the statement gives it; Holm-Bonferroni over {len(checks)} tests at family-wise error rate "
+            f"{ALPHA:g}, critical |z| {z_crit:.2f}):")
+    return Tests(tuple(checks), note, z_crit)

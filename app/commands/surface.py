@@ -1,0 +1,325 @@
+"""``surface-rings``: radial mean and anisotropy per frequency band of point sets on a triangle mesh.
+
+The spectrum is taken in the mesh's Laplace-Beltrami eigenbasis (``numeric.surfaces.mesh``) and
+each band's values sit beside the exact expectation of white noise with the same N
+and K (``numeric.surfaces.bands``).  ``--generate`` writes area-uniform white noise instead.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.io.exits import EXIT_DIFFERS, EXIT_OK
+
+from whitenoise_verify.commands import identity
+from whitenoise_verify.commands.arguments import at_least_one as _at_least_one, typed as _argument
+
+DEFAULT_MODES = 48  # degrees 1..6 on a sphere
+DEFAULT_TOLERANCE = 1e-3
+
+
+def _check_seed(value: int) -> int:
+    from whitenoise_verify.numeric.validation import check_seed
+
+    return check_seed(value)
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("surface-rings", help="radial mean and anisotropy per band of point sets on a mesh")
+    p.add_argument("mesh", metavar="MESH", help="triangle mesh: .obj, .ply, .off or .stl")
+    p.add_argument("files", metavar="FILE", nargs="*", help="point files ('x y z' lines, CSV or .npy); averaged (K)")
+    p.add_argument("--modes", type=_argument("modes", int, "an integer", _at_least_one("modes")), default=DEFAULT_MODES,
+                   help=f"non-constant eigenfunctions (default {DEFAULT_MODES})")
+    p.add_argument("--band-width", type=_argument("band width", float, "a number", _positive("band width")),
+                   help="band width in sqrt(lambda) (default sqrt(4 pi / area): one degree of a sphere of that area)")
+    p.add_argument("--tolerance", type=_argument("tolerance", float, "a number", _positive("tolerance")),
+                   default=DEFAULT_TOLERANCE,
+                   help=f"largest distance of a point from the mesh, as a fraction of its bounding-box diagonal "
+                        f"(default {DEFAULT_TOLERANCE:g})")
+    p.add_argument("--json", action="store_true", help="print the bands as JSON")
+    p.add_argument("--plot", metavar="OUT", help="also draw the bands to OUT.png and OUT.pdf")
+    p.add_argument("--generate", metavar="DIR", help="instead, write area-uniform white-noise point sets to DIR")
+    p.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")), default=256,
+                   help="points per generated set (default 256)")
+    p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
+                   help="generated sets (default 10)")
+    p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
+                   help="seed of --generate, --envelope and --check (default 0)")
+    p.add_argument("--envelope", metavar="R", type=_argument("envelope", int, "an integer", _at_least_one("envelope")),
+                   help="also simulate R white-noise measurements of the same N and K on the mesh and show the 5-95%% "
+                        "range of each band's radial mean and anisotropy (dB)")
+    p.add_argument("--check", metavar="RUNS", type=_argument("check", int, "an integer", _at_least_one("check")),
+                   help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode (N = 2 and 16) and "
+                        "each band's variance (N = 2) by Monte Carlo with RUNS point sets, Holm at 1e-6, with "
+                        "controls that must fail")
+
+
+def _positive(name: str):
+    def check(value: float) -> float:
+        if not (0 < value < math.inf):
+            raise InvalidArgument(f"{name}={value} must be a finite number > 0")
+        return value
+
+    return check
+
+
+def _eigenbasis(mesh, modes: int):
+    """The first ``modes`` modes and the frequency of the next one (to tell whether the last band is cut)."""
+    import math
+
+    from tqdm import tqdm
+
+    from whitenoise_verify.numeric.surfaces.mesh import check_modes, eigenbasis
+
+    check_modes(modes, mesh)
+    extra = 1 if modes + 1 <= len(mesh.vertices) - 2 else 0
+    with tqdm(desc="eigen-solve", unit="solve", file=sys.stderr, delay=1.0, disable=None) as bar:
+        basis = eigenbasis(mesh, modes + extra, progress=lambda done: bar.update(1))
+    return basis.first(modes), (float(basis.frequencies[modes]) if extra else math.inf)
+
+
+def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> int:
+    from whitenoise_verify.numeric.surfaces.mesh import positions
+    from whitenoise_verify.numeric.surfaces.bands import white_noise_sets
+    from whitenoise_verify.io import output_directory
+
+    from whitenoise_verify.numeric.pointsets.pointfiles import format_points
+    from whitenoise_verify.io import write_atomic
+
+    out = output_directory(directory)
+    triangles, barycentric = white_noise_sets(basis, seed, n_samples, sets)
+    for i in range(sets):
+        write_atomic(out / f"points-{i:03d}.txt", format_points(positions(basis.mesh, triangles[i], barycentric[i])))
+    print(f"wrote {sets} area-uniform white-noise point sets of N = {n_samples} (seed {seed}) to {out}")
+    return EXIT_OK
+
+
+CHECK_N = (2, 16)
+
+
+def _check(basis, band_list, runs: int, seed: int, as_json: bool) -> int:
+    """The Monte Carlo check of the discrete modes and bands on the user's mesh: exit 0 when it comes out as it must."""
+    from whitenoise_verify.numeric.surfaces.checks import band_checks, decide, mode_checks
+
+    checks = [c for n in CHECK_N for c in mode_checks(basis, n, runs, seed, control_kappa=3.0 if n == 2 else None)]
+    checks += band_checks(basis, band_list, CHECK_N[0], runs, seed)
+    decided, z_crit = decide(checks)
+    ok = all(c.ok for c in decided)
+    if as_json:
+        print(identity.dumps(dict(ok=ok, z_crit=z_crit, runs=runs, seed=seed, checks=[
+            dict(label=c.label, N=c.N, expect=c.expect, tested=c.tested, estimate=c.estimate, se=c.se, z=c.z,
+                 rejected=c.rejected, ok=c.ok) for c in decided]), indent=1))
+        return EXIT_OK if ok else EXIT_DIFFERS
+    true = [c for c in decided if c.expect == "holds"]
+    worst = max(true, key=lambda c: abs(c.z))
+    print(f"{len(decided)} z-tests ({len(basis.eigenvalues)} modes, N = {', '.join(map(str, CHECK_N))}, {runs} point "
+          f"sets each, seed {seed}), Holm at family-wise error 1e-6, first critical |z| {z_crit:.2f}")
+    print(f"  true statements: {sum(not c.rejected for c in true)} of {len(true)} hold; largest |z| {abs(worst.z):.2f} "
+          f"({worst.label}, N = {worst.N})")
+    for c in decided:
+        if c.group == "control":
+            verdict = {"fails": "rejected as it must be" if c.rejected else "NOT rejected",
+                       "unresolved": "too close to tell apart with these runs"}[c.expect]
+            print(f"  control {c.label}, N = {c.N}: z = {c.z:.1f}, {verdict}")
+    for c in decided:
+        if not c.ok and c.expect == "holds":
+            print(f"  REJECTED {c.label}, N = {c.N}: estimate {c.estimate:.6g} +- {c.se:.2g}, exact {c.tested:.6g}")
+    return EXIT_OK if ok else EXIT_DIFFERS
+
+
+def _located(mesh, files: list[str], tolerance: float):
+    """(triangles (K, N), barycentric (K, N, 3)) of the files' points, each checked to lie on the mesh."""
+    import numpy as np
+
+    from tqdm import tqdm
+
+    from whitenoise_verify.numeric.surfaces.mesh import locate
+
+    from whitenoise_verify.numeric.pointsets.pointfiles import read_space_points
+
+    triangles, barycentric, sizes = [], [], []
+    for path in tqdm(files, desc="point files", unit="file", file=sys.stderr, delay=1.0, disable=None):
+        file = read_space_points(path)
+        points = file.points
+        tri, bary, distance = locate(mesh, points)
+        far = ~(distance <= tolerance * mesh.size)
+        if far.any():
+            k = int(np.flatnonzero(far)[0])
+            where = f"row {k}" if file.format == "npy" else f"line {file.lines[k]}"
+            raise InvalidArgument(f"{path}:{where}: point {points[k].tolist()} is "
+                                  f"{distance[k]:.3g} from the mesh, more than --tolerance {tolerance:g} x the "
+                                  f"mesh size {mesh.size:.4g}")
+        triangles.append(tri)
+        barycentric.append(bary)
+        sizes.append(len(points))
+    if len(set(sizes)) != 1:
+        raise InvalidArgument(f"point sets of different sizes {sorted(set(sizes))}: the K averaged sets must have one N")
+    return np.stack(triangles), np.stack(barycentric)
+
+
+def _range(envelope, j: int, stat: int, digits: int) -> str:
+    if envelope is None:
+        return ""
+    low, high = envelope[j, stat]
+    return f" [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def _table(mesh_name, basis, measured, n_samples: int, runs_k: int, envelope=None) -> str:
+    lines = [f"mesh {mesh_name}: {len(basis.mesh.vertices)} vertices, {len(basis.mesh.faces)} triangles, "
+             f"area {basis.mesh.area:.6g}; {len(basis.eigenvalues)} modes, sqrt(lambda) "
+             f"{basis.frequencies[0]:.4g} .. {basis.frequencies[-1]:.4g}",
+             f"{runs_k} point sets of N = {n_samples}; per band: measured (jackknife SE over the K sets) and "
+             f"exact white noise of the same N and K (its SD for the radial mean)"
+             + ("; [5%, 95%] of simulated white-noise measurements" if envelope is not None else ""),
+             f"  {'band':<34} {'modes':>5}  {'radial mean':>17} {'white':>16}  {'anisotropy dB':>18} {'white':>9}"]
+    if not measured[-1].reference.band.complete:
+        lines.insert(2, "(cut): the last band has more modes than --modes computed; raise --modes to fill it")
+    for j, m in enumerate(measured):
+        r, ref = m.ring, m.reference
+        lines.append(f"  {r.label:<34} {r.size:>5}  {r.mean:8.4f} ({r.mean_se:6.4f}) {ref.mean:7.4f} ({ref.mean_sd:6.4f})"
+                     f"{_range(envelope, j, 0, 3)}  {r.anisotropy_db:8.3f} ({m.anisotropy_db_se:6.3f}) "
+                     f"{ref.anisotropy_db:9.3f}{_range(envelope, j, 1, 2)}")
+    return "\n".join(lines)
+
+
+def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int, envelope=None) -> dict:
+    finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
+    bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
+                  complete=m.reference.band.complete,
+                  eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
+                  kappa=m.reference.kappa.tolist(),
+                  radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
+                  white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
+                  band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.variance),
+                  anisotropy_db=finite(m.ring.anisotropy_db), anisotropy_db_se=finite(m.anisotropy_db_se),
+                  white_anisotropy_db=finite(m.reference.anisotropy_db),
+                  **({} if envelope is None else dict(white_radial_mean_5_95=envelope[j, 0].tolist(),
+                                                      white_anisotropy_db_5_95=envelope[j, 1].tolist())))
+             for j, m in enumerate(measured)]
+    return dict(mesh=mesh_name, vertices=len(basis.mesh.vertices), triangles=len(basis.mesh.faces),
+                area=basis.mesh.area, modes=len(basis.eigenvalues), band_width=width, N=n_samples, K=runs_k,
+                files=list(files), bands=bands)
+
+
+def figure(measured, title: str, envelope=None):
+    import numpy as np
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    centre = np.array([m.reference.band.low + m.reference.band.width / 2 for m in measured])
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    sd = np.array([m.reference.mean_sd for m in measured])
+    width = measured[0].reference.band.width
+    shade = dict(width=width, color="0.85", label="white noise: 5-95% of measurements")
+    if envelope is None:
+        top.bar(centre, 2 * sd, bottom=1 - sd, **dict(shade, label="white noise: 1 +- SD"))
+    else:
+        top.bar(centre, envelope[:, 0, 1] - envelope[:, 0, 0], bottom=envelope[:, 0, 0], **shade)
+        bottom.bar(centre, envelope[:, 1, 1] - envelope[:, 1, 0], bottom=envelope[:, 1, 0], **shade)
+    top.axhline(1.0, color="k", lw=1)
+    top.errorbar(centre, [m.ring.mean for m in measured], yerr=[m.ring.mean_se for m in measured], fmt="o",
+                 ms=4, color="tab:blue", label="measured +- jackknife SE")
+    top.set_ylabel("radial mean")
+    top.legend(loc="upper right", fontsize=8)
+    bottom.plot(centre, [m.reference.anisotropy_db for m in measured], "s-", color="k", ms=4, lw=1,
+                label="white noise, exact")
+    bottom.errorbar(centre, [m.ring.anisotropy_db for m in measured], yerr=[m.anisotropy_db_se for m in measured],
+                    fmt="o", ms=4, color="tab:red", label="measured +- jackknife SE")
+    bottom.set_ylabel("anisotropy (dB)")
+    bottom.set_xlabel("band centre, sqrt(lambda)")
+    bottom.legend(loc="upper right", fontsize=8)
+    top.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def _plot(measured, out: str, title: str, envelope=None) -> None:
+    from whitenoise_verify.io import output_directory, save_figure_atomic
+
+    target = Path(out)
+    if target.suffix.lower() in (".png", ".pdf"):  # "--plot bands.png" means the stem bands
+        target = target.with_suffix("")
+    output_directory(str(target.parent) if str(target.parent) else ".")
+    fig = figure(measured, title, envelope)
+    for suffix in (".png", ".pdf"):
+        print(f"wrote {save_figure_atomic(fig, target.with_name(target.name + suffix))}", file=sys.stderr)
+
+
+def run(args) -> int:
+    from whitenoise_verify.numeric.surfaces.bands import (bands, check_band_width, default_band_width,
+        measure_bands, periodograms, reference)
+
+    from whitenoise_verify.commands.surface_files import read_mesh, require_surface_libraries
+
+    require_surface_libraries()
+    instead = [name for name, given in (("--generate", args.generate), ("--check", args.check)) if given is not None]
+    if not args.files and not instead:
+        raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR, or --check RUNS")
+    if (args.files and instead) or len(instead) > 1:
+        raise InvalidArgument(f"surface-rings {' and '.join(instead)}: give point files, --generate or --check alone")
+    mesh = read_mesh(args.mesh)
+    width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
+    basis, next_frequency = _eigenbasis(mesh, args.modes)
+    if args.check is not None:
+        return _check(basis, bands(basis, width, next_frequency), args.check, args.seed, args.json)
+    if args.generate is not None:
+        return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
+    triangles, barycentric = _located(mesh, args.files, args.tolerance)
+    runs_k, n_samples = triangles.shape
+    band_list = bands(basis, width, next_frequency)
+    measured = measure_bands(periodograms(basis, triangles, barycentric), n_samples, band_list,
+                             reference(basis, band_list, n_samples, runs_k))
+    envelope = None
+    if args.envelope is not None:
+        from whitenoise_verify.numeric.surfaces.bands import white_envelope
+
+        envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed)
+    if args.json:
+        print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),
+                         indent=1))
+    else:
+        print(_table(args.mesh, basis, measured, n_samples, runs_k, envelope))
+    if args.plot:
+        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}", envelope)
+    return EXIT_OK
+
+
+_BENCH_PROBE = """
+import resource, time
+import trimesh
+from whitenoise_verify.numeric.surfaces.mesh import check_mesh, eigenbasis
+from whitenoise_verify.numeric.surfaces.bands import fourth_moments
+m = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4, major_sections={major}, minor_sections={minor})
+start = time.perf_counter()
+basis = eigenbasis(check_mesh(m.vertices, m.faces), {modes})
+solved = time.perf_counter()
+fourth_moments(basis)
+done = time.perf_counter()
+print(len(m.vertices), solved - start, done - solved, basis.solves,
+      resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def bench_lines(modes: int = 200, major: int = 200, minor: int = 100) -> list[str]:
+    """Wall-clock and peak RSS of a fresh process: M modes of a (major x minor)-vertex torus, and all c_ij."""
+    import os
+    import subprocess
+
+    from whitenoise_verify.commands.surface_files import _require, require_surface_libraries
+
+    require_surface_libraries()  # without the extra: one line and exit 3, not the probe's traceback and exit 4
+    _require("trimesh")
+    load = os.getloadavg()[0]  # the machine is shared: the figure means little without it
+    probe = _BENCH_PROBE.format(modes=modes, major=major, minor=minor)
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+    vertices, solve, moments, solves, rss = int(out[0]), float(out[1]), float(out[2]), int(out[3]), int(out[4])
+    return [f"surface eigenbasis, M = {modes} modes of a {vertices}-vertex torus mesh (trimesh), fresh process, "
+            f"load average {load:.1f} at the start:",
+            f"  eigen-solve (checks, operators, shift-invert eigsh, Rayleigh-Ritz) {solve:6.2f} s, {solves} solves",
+            f"  all E f_i^2 f_j^2 by exact quadrature {moments:6.2f} s;  peak RSS {rss / 1024:6.0f} MiB"]

@@ -1,0 +1,16 @@
+"""Plumbing shared by the numeric layer and the command line: files written atomically, exit codes.
+
+Standard library only, so that every layer can import it (``numeric`` writes point
+files, the command line writes everything else) without one importing the other.
+"""
+
+from whitenoise_verify.io.exits import (EXIT_BROKEN_PIPE, EXIT_DIFFERS, EXIT_ENVIRONMENT, EXIT_INTERNAL,
+    EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED, EXIT_USAGE, EnvironmentFailure, Terminated, run_command,
+    sigterm_raises)
+from whitenoise_verify.io.files import OutputError, output_directory, save_figure_atomic, write_atomic
+
+__all__ = [
+    "EXIT_BROKEN_PIPE", "EXIT_DIFFERS", "EXIT_ENVIRONMENT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK",
+    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "output_directory",
+    "run_command", "save_figure_atomic", "sigterm_raises", "write_atomic",
+]

@@ -1,1 +1,0 @@
-"""The command line of whitenoise-verify: it only composes ``derivations`` and ``numeric``."""
