@@ -20,6 +20,7 @@ import sympy as sp
 
 from whitenoise_verify.derivations import forms_cache, sets
 from whitenoise_verify.derivations.claims import claims
+from whitenoise_verify.derivations.expectations import CONDITION, SET, VERDICT, compare
 from whitenoise_verify.derivations.quantities import residual_threshold
 from whitenoise_verify.derivations.verdicts import Claim, Verdict, check
 
@@ -50,8 +51,9 @@ class Row:
 
     @property
     def matches(self) -> bool:
-        return (self.verdict == self.expected_verdict and self.holds_on == self.expected_condition
-                and self.holds_exactly_on == self.expected_set)
+        recorded = {VERDICT: self.expected_verdict, CONDITION: self.expected_condition, SET: self.expected_set}
+        computed = {VERDICT: self.verdict, CONDITION: self.holds_on, SET: self.holds_exactly_on}
+        return not compare(recorded, computed)
 
     def as_json(self) -> dict:
         return {**asdict(self), "holds_under": list(self.holds_under), "matches": self.matches}

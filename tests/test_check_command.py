@@ -136,7 +136,7 @@ def test_montecarlo_accepts_inside_the_set_and_rejects_outside(capsys):
 
 
 def test_montecarlo_of_a_true_statement_rejects_nothing(capsys):
-    code, out, _ = _run(capsys, "E[P^2] = Var[P] + E[P]^2", "--montecarlo", "--runs", "2000")
+    code, out, _ = _run(capsys, "E[P^2] = Var[P] + E[P]^2", "--montecarlo-optional", "--runs", "2000")
     assert code == 0 and "verdict     exact" in out and "not run" in out  # three quantities: no single value to test
     code, out, _ = _run(capsys, "E[P] = 1 + (N-1)*sinc(pi*omega)^2", "--montecarlo", "--runs", "2000", "--json")
     tests = json.loads(out)["montecarlo"]

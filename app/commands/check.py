@@ -1,13 +1,17 @@
 """``whitenoise-verify check``: a user's own statement, or a TOML file of them, through the suite's checker.
 
-    check 'Var[P] = 1 - 1/N' --basis complex [--latex] [--torus] [--json] [--montecarlo]
+    check 'Var[P] = 1 - 1/N' --basis complex [--latex] [--torus] [--json] [--montecarlo[-optional]]
+          [--expect VERDICT [--expect-set SET]]
     check FILE.toml [--junit-xml OUT] [--record]
 
 A statement is read by the grammar of ``derivations.statements`` (never evaluated),
 becomes a ``Claim`` and goes through ``derivations.verdicts.check``, the checker of
-the document's own claims.  A file's claims are compared with their recorded
-expectations: exit 0 when every verdict matches, 1 when one differs, 2 on a usage
-error (a bad statement in a file stops the run before any claim is checked).
+the document's own claims.  A file's claims, and one statement given ``--expect``, are
+compared with their expectations by ``derivations.expectations.compare``: exit 0 when
+every expectation is met, 1 when one differs, 2 on a usage error (a bad statement in
+a file stops the run before any claim is checked).  One statement without ``--expect``
+exits 0 whatever its verdict.  ``--montecarlo`` that has no test for the statement
+says why and exits 3, unless ``--montecarlo-optional``.
 """
 
 from __future__ import annotations
@@ -20,14 +24,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from whitenoise_verify.derivations.errors import InvalidArgument
-from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, OutputError, write_atomic
+from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, EnvironmentFailure, OutputError, write_atomic
 from whitenoise_verify.commands import identity
 
 BASES = ("complex", "real", "cos-cos")
 MAX_CLAIMS = 200  # claims in one file: each takes up to a second or two
 _ID = re.compile(r"[A-Za-z0-9_.\-]{1,80}")
-_CLAIM_KEYS = {"id", "statement", "basis", "torus", "latex", "precision", "expected_verdict", "expected_condition",
-               "expected_set"}
+_EXPECTED_KEYS = ("expected_verdict", "expected_condition", "expected_set")
+_CLAIM_KEYS = {"id", "statement", "basis", "torus", "latex", "precision", *_EXPECTED_KEYS}
 
 
 def add_parser(subparsers) -> None:
@@ -44,7 +48,14 @@ def add_parser(subparsers) -> None:
                    "within it the verdict is 'rounded'")
     p.add_argument("--json", action="store_true", help="print everything as JSON")
     p.add_argument("--montecarlo", action="store_true",
-                   help="also z-test the statement by seeded Monte Carlo inside and outside the set where it holds")
+                   help="also z-test the statement by seeded Monte Carlo inside and outside the set where it holds "
+                        "(exit 3 when it has no test for the statement)")
+    p.add_argument("--montecarlo-optional", action="store_true",
+                   help="--montecarlo where it has a test for the statement; elsewhere the check goes on without it")
+    p.add_argument("--expect", metavar="VERDICT",
+                   help="exit 1 unless the verdict is VERDICT (without it, one statement exits 0 whatever its verdict)")
+    p.add_argument("--expect-set", metavar="SET",
+                   help="with --expect: exit 1 unless the exact set is SET, JSON as the output's holds_exactly_on")
     p.add_argument("--seed", type=int, default=0, help="seed of the Monte Carlo runs (default 0)")
     p.add_argument("--runs", type=int, default=20000, help="Monte Carlo runs (default 20000)")
     p.add_argument("--N", dest="n_samples", type=int, default=4, help="samples per Monte Carlo run (default 4)")
@@ -80,19 +91,19 @@ class Outcome:
         return self.holds_on_text
 
     def current(self) -> dict:
+        """The result as expectations, keyed as a claims file writes them (``expected_verdict``, ...)."""
         return {"expected_verdict": self.verdict, "expected_condition": self.holds_on,
                 "expected_set": self.holds_exactly_on}
 
+    def differences(self) -> tuple:
+        """The recorded expectations this result no longer meets (``derivations.expectations.compare``)."""
+        from whitenoise_verify.derivations.expectations import compare
+
+        return compare(_unprefixed(self.expected), _unprefixed(self.current()))
+
     def changes(self) -> list[str]:
         """'what: recorded X, now Y' for each recorded expectation the verdict no longer meets."""
-        now = self.current()
-        lines = []
-        for key, recorded in self.expected.items():
-            if key not in now:
-                lines.append(f"{key[9:]}: recorded {_show(recorded)}, but this engine reports none")
-            elif now[key] != recorded:
-                lines.append(f"{key[9:]}: recorded {_show(recorded)}, now {_show(now[key])}")
-        return lines
+        return [str(d) for d in self.differences()]
 
     def as_json(self) -> dict:
         out = {k: v for k, v in self.__dict__.items() if k not in ("expected", "holds_under")}
@@ -103,11 +114,13 @@ class Outcome:
         return out
 
 
-def _show(value) -> str:
-    return json.dumps(value) if not isinstance(value, str) else repr(value)
+def _unprefixed(expectations: dict) -> dict:
+    """``expected_verdict`` -> ``verdict``: a claims file's keys as ``expectations.compare`` takes them."""
+    return {key.removeprefix("expected_"): value for key, value in expectations.items()}
 
 
-def _spelling(text: str, latex: bool) -> str:
+def spelling(text: str, latex: bool) -> str:
+    """How the statement was written: 'LaTeX' (flagged, or starting with a backslash) or 'plain text'."""
     return "LaTeX" if latex or text.lstrip().startswith("\\") else "plain text"
 
 
@@ -166,18 +179,36 @@ def _statement_text(outcome: Outcome) -> str:
         f"exact lhs   {outcome.latex['exact_lhs']}",
         f"exact rhs   {outcome.latex['exact_rhs']}",
     ]
+    if outcome.expected:
+        changes = outcome.changes()
+        lines.append("expected    " + ("DIFFERS: " + "; ".join(changes) if changes else "met"))
     return "\n".join(lines)
 
 
+def statement_expectations(args) -> dict:
+    """``--expect`` and ``--expect-set`` as a claims file's expectations (an InvalidArgument if not allowed)."""
+    from whitenoise_verify.derivations.expectations import check_verdict, read_set
+
+    if args.expect is None:
+        if args.expect_set is not None:
+            raise InvalidArgument("--expect-set needs --expect VERDICT as well")
+        return {}
+    expected = {"expected_verdict": check_verdict(args.expect, "--expect")}
+    if args.expect_set is not None:
+        expected["expected_set"] = read_set(args.expect_set, "--expect-set")
+    return expected
+
+
 def run_statement(args) -> int:
+    expected = statement_expectations(args)
     claim = claim_of(args.statement, args.basis, args.torus, precision=args.precision)
-    outcome = decide(claim, args.statement, _spelling(args.statement, args.latex), args.basis, args.torus)
-    code, tests = EXIT_OK, None
-    if args.montecarlo:
+    outcome = decide(claim, args.statement, spelling(args.statement, args.latex), args.basis, args.torus, expected)
+    code, tests = (EXIT_DIFFERS if outcome.changes() else EXIT_OK), None
+    if args.montecarlo or args.montecarlo_optional:
         from whitenoise_verify.commands.check_montecarlo import montecarlo_tests
 
         tests = montecarlo_tests(claim, outcome, args.basis, args.n_samples, args.runs, args.seed)
-        code = EXIT_OK if tests.ok else EXIT_DIFFERS
+        code = code if tests.ok else EXIT_DIFFERS
     if args.json:
         out = outcome.as_json()
         if tests is not None:
@@ -187,6 +218,10 @@ def run_statement(args) -> int:
         print(_statement_text(outcome))
         if tests is not None:
             print(tests.text())
+    if tests is not None and tests.not_run and not args.montecarlo_optional:
+        # Asked for and not done: the answer is incomplete, which CI must see (3, not 0 or 1).
+        raise EnvironmentFailure(f"--montecarlo cannot run for this statement: {tests.not_run}; "
+                                 "--montecarlo-optional checks the statement without it")
     return code
 
 
@@ -223,11 +258,28 @@ def _claim_entry(entry: object, where: str, seen: set[str]) -> FileClaim:
         raise InvalidArgument(f"{where} ({id}): statement must be a string")
     if not isinstance(torus, bool) or not isinstance(latex, bool):
         raise InvalidArgument(f"{where} ({id}): torus and latex must be true or false")
-    expected = {k: entry[k] for k in ("expected_verdict", "expected_condition", "expected_set") if k in entry}
+    expected = {k: entry[k] for k in _EXPECTED_KEYS if k in entry}
+    _check_expectations(expected, f"{where} ({id})")
     return FileClaim(id, statement, basis, torus, latex, entry.get("precision"), expected)
 
 
+def _check_expectations(expected: dict, where: str) -> None:
+    from whitenoise_verify.derivations.expectations import check_set, check_verdict
+
+    try:
+        if "expected_verdict" in expected:
+            check_verdict(expected["expected_verdict"])
+        if "expected_condition" in expected and not isinstance(expected["expected_condition"], str):
+            raise InvalidArgument(f"expected_condition={expected['expected_condition']!r} must be a string "
+                                  "(the set in words, as the output's 'holds on' prints it)")
+        if "expected_set" in expected:
+            check_set(expected["expected_set"])
+    except InvalidArgument as error:
+        raise InvalidArgument(f"{where}: {error}") from None
+
+
 def read_claims(path: Path) -> list[FileClaim]:
+    """The claims of a TOML file, each checked for its form (an InvalidArgument naming the file and claim)."""
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -269,13 +321,13 @@ def run_file(args) -> int:
             claims.append(claim_of(e.statement, e.basis, e.torus, id=e.id, precision=e.precision))
         except InvalidArgument as error:
             raise InvalidArgument(f"{path}: claim {e.id!r}: {error}") from None
-    outcomes = [decide(c, e.statement, _spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
+    outcomes = [decide(c, e.statement, spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
                 for c, e in zip(claims, entries)]
     if args.record:
         from whitenoise_verify.commands.check_files import record
 
         outcomes = [replace(o, expected=o.current()) for o in outcomes]
-        record(path, entries, outcomes)
+        record(path, entries, [o.expected for o in outcomes])
     differ = [o for o in outcomes if o.changes()]
     if args.junit_xml:
         from whitenoise_verify.commands.check_files import junit_xml
@@ -306,13 +358,16 @@ def _is_file(statement: str) -> bool:
 
 def run(args) -> int:
     if _is_file(args.statement):
-        if args.montecarlo or args.torus or args.latex:
+        if args.montecarlo or args.montecarlo_optional or args.torus or args.latex:
             raise InvalidArgument("--montecarlo, --torus and --latex apply to one statement; "
                                   "in a file each claim says its own basis and torus")
+        if args.expect is not None or args.expect_set is not None:
+            raise InvalidArgument("--expect and --expect-set apply to one statement; "
+                                  "in a file each claim has its own expected_verdict and expected_set")
         return run_file(args)
     if args.junit_xml or args.record:
         raise InvalidArgument("--junit-xml and --record need a FILE.toml of claims")
-    if args.montecarlo:
+    if args.montecarlo or args.montecarlo_optional:
         _check_montecarlo_arguments(args)
     return run_statement(args)
 
@@ -326,4 +381,4 @@ def _check_montecarlo_arguments(args) -> None:
         raise InvalidArgument(f"seed={args.seed} must be an integer >= 0")
 
 
-__all__ = ["add_parser", "run"]
+__all__ = ["FileClaim", "Outcome", "add_parser", "claim_of", "decide", "read_claims", "run", "spelling"]

@@ -1,4 +1,7 @@
-"""The files of ``check FILE.toml``: the JUnit XML report and the rewritten expectations (--record)."""
+"""The files of ``check FILE.toml``: the JUnit XML report and the rewritten expectations (--record).
+
+Standard library only: the pytest plugin writes its ``--whitenoise-record`` through ``record`` too.
+"""
 
 from __future__ import annotations
 
@@ -10,9 +13,10 @@ from pathlib import Path
 from whitenoise_verify.io import write_atomic
 
 _HEADER = """\
-# Claims for `whitenoise-verify check FILE.toml`, one [[claim]] each.
-# Written by `whitenoise-verify check --record`: the expected_* lines are the verdicts of
-# the last recording; the file is rewritten cleanly, so comments other than this one are not kept.
+# Claims for `whitenoise-verify check FILE.toml` and its pytest plugin, one [[claim]] each.
+# Written by `whitenoise-verify check --record` or `pytest --whitenoise-record`: the expected_*
+# lines are the verdicts of the last recording; the file is rewritten cleanly, so comments
+# other than these are not kept.
 """
 
 
@@ -52,9 +56,10 @@ def _value(value) -> str:
     raise TypeError(f"cannot write {value!r} as TOML")
 
 
-def claims_toml(entries, outcomes) -> str:
+def claims_toml(entries, expectations) -> str:
+    """The file's text: each entry as it was read, with its expectations (a dict per entry, in order)."""
     blocks = [_HEADER]
-    for entry, outcome in zip(entries, outcomes):
+    for entry, expected in zip(entries, expectations, strict=True):
         lines = ["[[claim]]", f"id = {_value(entry.id)}", f"statement = {_value(entry.statement)}",
                  f"basis = {_value(entry.basis)}"]
         if entry.torus:
@@ -63,14 +68,19 @@ def claims_toml(entries, outcomes) -> str:
             lines.append("latex = true")
         if entry.precision is not None:
             lines.append(f"precision = {entry.precision!r}")
-        lines += [f"{key} = {_value(value)}" for key, value in outcome.expected.items()]
+        lines += [f"{key} = {_value(value)}" for key, value in expected.items()]
         blocks.append("\n".join(lines) + "\n")
     return "\n".join(blocks)
 
 
-def record(path: Path, entries, outcomes) -> None:
-    """Rewrite the file with the current verdicts as expectations; read back before it replaces the old one."""
-    text = claims_toml(entries, outcomes)
+def record(path: Path, entries, expectations) -> None:
+    """Rewrite the file with these expectations (one dict per entry); read back before it replaces the old one.
+
+    ``whitenoise-verify check --record`` passes every claim's current result; the pytest
+    plugin's ``--whitenoise-record`` the results of the claims it ran and, for the others,
+    the expectations they had.
+    """
+    text = claims_toml(entries, expectations)
     reread = tomllib.loads(text)["claim"]
     assert [c["statement"] for c in reread] == [e.statement for e in entries], "TOML writer lost a statement"
     write_atomic(path, text)

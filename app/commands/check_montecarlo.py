@@ -34,6 +34,11 @@ class Tests:
     checks: tuple
     note: str
     z_crit: float | None = None
+    not_run: str | None = None  # why there is no test for the statement; None when there are tests
+
+    @classmethod
+    def none(cls, why: str) -> "Tests":
+        return cls((), f"not run: {why}", not_run=why)
 
     @property
     def ok(self) -> bool:
@@ -50,7 +55,8 @@ class Tests:
 
     def as_json(self) -> dict:
         checks = [{**asdict(c), "z": c.z, "p": c.p, "ok": c.ok} for c in self.checks]
-        return {"note": self.note, "z_crit": self.z_crit, "ok": self.ok, "checks": checks}
+        return {"note": self.note, "ran": self.not_run is None, "z_crit": self.z_crit, "ok": self.ok,
+                "checks": checks}
 
 
 def _quantity(claim) -> tuple[sp.Expr, sp.Expr, sp.Expr] | str:
@@ -90,10 +96,10 @@ def montecarlo_tests(claim, outcome, basis: str, n_samples: int, runs: int, seed
     from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, POWER_MARGIN, Check, holm
 
     if outcome.torus:
-        return Tests((), "not run: torus statements have no Monte Carlo test here (the campaign tests the torus)")
+        return Tests.none("torus statements have no Monte Carlo test here (the campaign tests the torus)")
     found = _quantity(claim)
     if isinstance(found, str):
-        return Tests((), f"not run: the Monte Carlo test {found}")
+        return Tests.none(f"the Monte Carlo test {found}")
     q, a, b = found
     field, label = _field(q)
     points = _points(outcome)
@@ -114,6 +120,9 @@ def montecarlo_tests(claim, outcome, basis: str, n_samples: int, runs: int, seed
                   else "fails" if gap >= (z_crit + POWER_MARGIN) * se else "unresolved")
         checks.append(Check("check", f"{label} at N = {n_samples}, omega = {w:g}", field, basis, n_samples,
                             w, exact, tested, float(getattr(result, field)[i]), se, expect=expect))
+    if not checks:
+        return Tests.none(f"the statement fixes {label} at none of the points tried (omega = "
+                          f"{', '.join(f'{w:g}' for w in points)})")
     checks = holm(checks)
     note = (f"({runs} runs of N = {n_samples}, {basis} basis, seed {seed}; {label} z-tested against the value "
             f"the statement gives it; Holm-Bonferroni over {len(checks)} tests at family-wise error rate "
