@@ -138,7 +138,9 @@ def test_importing_derivations_does_not_load_numeric_or_numpy(tmp_path):
 
 def test_nothing_below_the_command_line_imports_a_command():
     for name in MODULES:
-        if name.startswith("whitenoise_verify.commands") or name == "whitenoise_verify.__main__":
+        # the pytest plugin is a front end beside the command line, like __main__
+        if name.startswith("whitenoise_verify.commands") or name in ("whitenoise_verify.__main__",
+                                                                     "whitenoise_verify.pytest_plugin"):
             continue
         commands = {m for m in _own_imports(name) if m.startswith("whitenoise_verify.commands")}
         assert not commands, (name, commands)
