@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from itertools import combinations
 
+from whitenoise_verify.derivations.errors import InvalidArgument
+
 ANY = "any"
 NONZERO = "nonzero"
 
@@ -256,3 +258,83 @@ def element_contains(e: Element, value) -> bool:
 def member(alternatives, point) -> bool:
     """Whether the point (one value per component) lies in the union."""
     return any(all(element_contains(e, v) for e, v in zip(a, point)) for a in alternatives)
+
+
+# --- the set as one object -------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FrequencySet:
+    """Where a statement holds exactly, as one object: the union ``alternatives`` over the components ``names``.
+
+    Every set today holds for every N >= 1 (an identity in N); ``contains`` takes N so
+    that a set which also says which N keeps the same call.
+
+    Examples
+    --------
+    >>> s = FrequencySet((((classes(4, (0, 1, 3))),),), ("omega",))
+    >>> s.words
+    'omega a nonzero integer or 4 omega an odd integer'
+    >>> s.contains(Fraction(3, 4), 64), s.contains(Fraction(1, 2), 64)
+    (True, False)
+    """
+
+    alternatives: tuple[Alternative, ...]
+    names: tuple[str, ...] = ("omega",)
+
+    @property
+    def words(self) -> str:
+        return words(self.alternatives, self.names)
+
+    @property
+    def latex(self) -> str:
+        return latex(self.alternatives, self.names)
+
+    @property
+    def json(self) -> list:
+        """``holds_exactly_on``: a list of alternatives, each a list of per-component elements."""
+        return as_json(self.alternatives)
+
+    @property
+    def everywhere(self) -> bool:
+        return everywhere(self.alternatives)
+
+    @property
+    def nowhere(self) -> bool:
+        return not self.alternatives
+
+    def contains(self, omega, N: int = 1) -> bool:
+        """Whether the point lies in the set: ``omega`` one value per component (a bare value for one).
+
+        A value is an ``int``, a ``Fraction``, a float (taken at its exact binary value) or
+        a SymPy number, whose rationality is decided exactly (``sqrt(2)`` lies in no
+        residue class).  N must be an integer >= 1.
+        """
+        if isinstance(N, bool) or not isinstance(N, int) or not N >= 1:
+            raise InvalidArgument(f"N={N!r} must be an integer >= 1")
+        point = tuple(omega) if isinstance(omega, (tuple, list)) else (omega,)
+        if len(point) != len(self.names):
+            raise InvalidArgument(f"omega={omega!r} has {len(point)} components; this set has {len(self.names)} "
+                             f"({', '.join(self.names)})")
+        return member(self.alternatives, tuple(_exact_point(v) for v in point))
+
+    def __str__(self) -> str:
+        return self.words
+
+
+def _exact_point(value):
+    """A point's value as ``member`` takes it: a Fraction for a rational, the value itself otherwise."""
+    if isinstance(value, bool):
+        raise InvalidArgument(f"omega={value!r} is a bool, not a number")
+    if isinstance(value, (int, Fraction)):
+        return value
+    if isinstance(value, float):
+        if value != value or abs(value) == float("inf"):
+            raise InvalidArgument(f"omega={value!r} must be a finite real number")
+        return Fraction(value)
+    rational = getattr(value, "is_rational", None)
+    if rational:
+        return Fraction(int(value.p), int(value.q))
+    if rational is False and getattr(value, "is_extended_real", None):
+        return value  # an exact irrational number: in no residue class, and not 0
+    raise InvalidArgument(f"omega={value!r}: cannot decide whether it is a rational real number")

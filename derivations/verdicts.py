@@ -17,6 +17,7 @@ from typing import Callable
 import sympy as sp
 
 from whitenoise_verify.derivations import identities, sets, zeros
+from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.model import K, N, omega, x
 
 EXACT = "exact"
@@ -119,6 +120,17 @@ class Verdict:
     witnesses: tuple[dict, ...] = ()
     classes_tried: int = 0
     unproved: tuple[str, ...] = ()
+    names: tuple[str, ...] = ("omega",)  # the frequency components the set is over
+
+    @property
+    def exact_set(self) -> sets.FrequencySet:
+        """Where the statement holds exactly, as one object (``.words``, ``.latex``, ``.json``, ``.contains``)."""
+        return sets.FrequencySet(self.holds_exactly_on, self.names)
+
+
+def _shown(value: object, width: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= width else text[: width - 4] + "...'"
 
 
 # --- numbers for reasons -------------------------------------------------------------
@@ -232,13 +244,22 @@ def _tried(claim: Claim, found: zeros.ZeroSet) -> str:
 
 
 def check(claim: Claim) -> Verdict:
-    """Decide the claim from the sets where it holds exactly and in the limits."""
+    """Decide the claim from the sets where it holds exactly and in the limits.
+
+    ``claim`` is a ``Claim``: one of ``claims()``, or a user's statement made one by
+    ``derivations.statements.user_claim(text, basis)``.  A statement as text goes to
+    ``whitenoise_verify.check(text, basis)``, which reads it and calls this.
+    """
+    if not isinstance(claim, Claim):
+        hint = (" (a statement as text: whitenoise_verify.check(text, basis='complex'), or "
+                "derivations.statements.user_claim(text, basis) for its Claim)" if isinstance(claim, str) else "")
+        raise InvalidArgument(f"claim={_shown(claim)} is not a Claim; check takes one of claims(){hint}")
     d = sp.expand(claim.difference().doit(), log=False)
     found = _findings(claim, d)
     names = claim.names
     exact_set = found.exact.alternatives
     words, latex = sets.words(exact_set, names), sets.latex(exact_set, names)
-    record = dict(holds_exactly_on=exact_set, holds_on=words, holds_on_latex=latex,
+    record = dict(holds_exactly_on=exact_set, holds_on=words, holds_on_latex=latex, names=tuple(names),
                   witnesses=_failure_points(claim, found.exact), classes_tried=found.exact.max_q,
                   unproved=found.exact.unproved)
     if sets.everywhere(exact_set):

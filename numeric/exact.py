@@ -50,13 +50,43 @@ def _mp_frequency(frequency: numbers.Real) -> mpmath.mpf:
     return mpmath.mpf(frequency)
 
 
-def exact_value(quantity: str, basis: str, n_samples: int, frequency, digits: int = 40) -> mpmath.mpf:
+class Digits(mpmath.mpf):
+    """An mpf that prints the digits it was computed to (mpmath prints every mpf at its global 15 digits).
+
+    It is an ``mpmath.mpf`` in every other way; arithmetic on it gives plain mpf values
+    at mpmath's working precision.
+    """
+
+    __slots__ = ("digits",)
+
+    def __new__(cls, value, digits: int):
+        with mpmath.workdps(digits):
+            self = super().__new__(cls, value)
+        self.digits = digits
+        return self
+
+    def __str__(self) -> str:
+        return mpmath.nstr(self, self.digits)
+
+    def __repr__(self) -> str:
+        return f"mpf('{self}')"
+
+
+def exact_value(quantity: str, basis: str, n_samples: int, frequency, digits: int = 40) -> Digits:
     """E[P], E[P^2], Var P or the last step's residual Delta_R, Delta_S at (N, omega).
 
     ``quantity`` is one of 'mean', 'second_moment', 'variance', 'residual_R', 'residual_S';
     ``basis`` 'complex' or 'real'; ``n_samples`` an integer N >= 1; ``frequency`` a finite
     real omega (not a bool, string or complex number); ``digits`` from 15 to 1000.
-    Anything else raises InvalidArgument naming the value.
+    Anything else raises InvalidArgument naming the value.  The result is an mpf that
+    prints its ``digits`` digits (``Digits``).
+
+    Examples
+    --------
+    >>> exact_value("variance", "complex", 64, 3)
+    mpf('0.984375')
+    >>> print(exact_value("mean", "complex", 64, 0.25, digits=30))
+    52.0658765557382368077152494577
     """
     quantity = _check_quantity(quantity)
     basis = validation.check_basis(basis)
@@ -64,4 +94,5 @@ def exact_value(quantity: str, basis: str, n_samples: int, frequency, digits: in
     validation.check_omega(frequency)
     digits = validation.check_digits(digits)
     with mpmath.workdps(digits):
-        return +_compiled(quantity, basis)(mpmath.mpf(n_samples), _mp_frequency(frequency))
+        value = +_compiled(quantity, basis)(mpmath.mpf(n_samples), _mp_frequency(frequency))
+    return Digits(value, digits)

@@ -71,7 +71,7 @@ CLI_CASES = [
     (["torus", "a", "0"], USAGE, "omega component 'a' is not a number"),
     (["torus", "inf", "0"], USAGE, "omega component 'inf' must be a finite real number"),
     (["torus", "0", "nan"], USAGE, "omega component 'nan' must be a finite real number"),
-    (["torus", "1e309", "0"], USAGE, "omega component '1e309' must be a finite real number"),
+    (["torus", "1e999", "0"], USAGE, "omega component '1e999' is out of range"),  # 1e309 is read exactly
     (["torus", "1j", "0"], USAGE, "omega component '1j' is not a number"),
     (["torus", "0.5", "0.5", "--basis", "real"], USAGE, "argument --basis: invalid choice: 'real'"),
     (["torus", "0.5", "0.5", "--N", "0"], USAGE, "N=0 must be an integer >= 1"),

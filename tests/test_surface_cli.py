@@ -137,7 +137,7 @@ def test_check_passes_on_a_mesh_and_fails_with_wrong_kappas(sphere_dir, capsys, 
 @pytest.mark.parametrize("suffix", [".obj", ".ply", ".off", ".stl"])
 def test_the_four_formats_read_the_same_mesh(tmp_path, suffix):
     from whitenoise_verify.numeric.surfaces.mesh import eigenbasis
-    from whitenoise_verify.commands.surface_files import read_mesh
+    from whitenoise_verify.numeric.surfaces.meshfile import read_mesh
 
     made = trimesh.creation.icosphere(subdivisions=2)
     made.export(tmp_path / f"sphere{suffix}")

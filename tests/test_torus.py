@@ -163,7 +163,7 @@ def test_torus_rings_command(tmp_path):
     (["sphere", "1", "0"], 0, "kappa = E Y^4 = 9/5"),
     (["sphere", "0", "0"], 2, "l=0 must be an integer >= 1"),
     (["sphere", "2", "-3"], 2, "m=-3 must be an integer with |m| <= l = 2"),
-    (["torus", "1", "0", "--N", "64"], 0, "Var P = 0.984375"),
+    (["torus", "1", "0", "--N", "64"], 0, "Var P  = 63/64 = 0.984375"),
     (["torus", "1", "2", "3"], 2, "frequency vector (1, 2, 3) has 3 components; the torus needs 2"),
     (["torus", "0.5"], 2, "(0.5) has 1 component; the torus needs 2"),
     (["torus", "0.3", "inf"], 2, "omega component 'inf' must be a finite"),

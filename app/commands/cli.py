@@ -18,7 +18,7 @@ from whitenoise_verify.commands import identity, montecarlo as montecarlo_comman
 from whitenoise_verify.commands.arguments import at_least_one as _at_least_one, typed as _argument
 from whitenoise_verify.commands.outputs import OutputError
 
-COMMAND_MODULES: tuple[str, ...] = ("rings", "surface", "check")
+COMMAND_MODULES: tuple[str, ...] = ("rings", "surface", "check", "value")
 """Commands that live in their own module (``whitenoise_verify.commands.<name>``), each with
 ``add_parser(subparsers)`` and ``run(args) -> int``; listed here to be registered."""
 
@@ -96,38 +96,11 @@ def run_sphere(l: int, m: int, n_samples: int) -> int:
     return EXIT_OK
 
 
-def run_torus(vector: list[str], basis: str, n_samples: int) -> int:
-    import mpmath
-    import sympy as sp
-
-    from whitenoise_verify.derivations import N
-    from whitenoise_verify.derivations.torus import check_frequency_vector, omega1, omega2, torus_moments
-
-    w1, w2 = (_finite(v) for v in check_frequency_vector(vector))
-    mean, second = torus_moments(basis)
-    point = {omega1: sp.Float(w1, 30), omega2: sp.Float(w2, 30), N: n_samples}
-    values = [complex(sp.N(e.subs(point), 20)).real for e in (mean, second, second - mean**2)]
-    print(f"torus, {basis} basis, omega = ({w1:g}, {w2:g}), N = {n_samples}: "
-          f"E[P] = {mpmath.nstr(values[0], 12)}, E[P^2] = {mpmath.nstr(values[1], 12)}, "
-          f"Var P = {mpmath.nstr(values[2], 12)}")
-    return EXIT_OK
-
-
 def _check_degree_bound(l: int) -> int:
     if l > SPHERE_L_MAX:
         raise InvalidArgument(f"l={l} is above the bound l <= {SPHERE_L_MAX} of this command "
                               f"(the exact kappa_lm takes about 3 s at l = {SPHERE_L_MAX} and grows fast: 10 s at l = 80)")
     return l
-
-
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise InvalidArgument(f"omega component {text!r} is not a number") from None
-    if not (abs(value) < float("inf")):
-        raise InvalidArgument(f"omega component {text!r} must be a finite real number")
-    return value
 
 
 def run_bench(repeat: int) -> int:
@@ -182,11 +155,6 @@ def parser() -> argparse.ArgumentParser:
     sphere.add_argument("m", type=_argument("m", int, "an integer", lambda v: v), help="order, |m| <= l")
     sphere.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
                         default=16, help="samples (default 16)")
-    torus = sub.add_parser("torus", help="E[P], E[P^2] and Var P on the torus at a real frequency vector")
-    torus.add_argument("omega", nargs="*", help="the frequency vector: two real numbers")
-    torus.add_argument("--basis", choices=("complex", "cos-cos", "cos-sin", "sin-cos", "sin-sin"), default="complex")
-    torus.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")),
-                       default=16, help="samples (default 16)")
     bench = sub.add_parser("bench", help="measure the speed goals")
     bench.add_argument("--repeat", type=_argument("repeat", int, "an integer", _repeat_in_range), default=3,
                        help=f"runs to time, 1 to {BENCH_REPEAT_MAX} (default 3)")
@@ -248,7 +216,6 @@ _COMMANDS = {
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),
     "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),
-    "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
     "bench": lambda a: run_bench(a.repeat),
     None: lambda a: run_everything(a.verbose),
 }

@@ -255,7 +255,7 @@ def run(args) -> int:
     from whitenoise_verify.numeric.surfaces.bands import (bands, check_band_width, default_band_width,
         measure_bands, periodograms, reference)
 
-    from whitenoise_verify.commands.surface_files import read_mesh, require_surface_libraries
+    from whitenoise_verify.numeric.surfaces.meshfile import read_mesh, require_surface_libraries
 
     require_surface_libraries()
     instead = [name for name, given in (("--generate", args.generate), ("--check", args.check)) if given is not None]
@@ -311,7 +311,7 @@ def bench_lines(modes: int = 200, major: int = 200, minor: int = 100) -> list[st
     import os
     import subprocess
 
-    from whitenoise_verify.commands.surface_files import _require, require_surface_libraries
+    from whitenoise_verify.numeric.surfaces.meshfile import require as _require, require_surface_libraries
 
     require_surface_libraries()  # without the extra: one line and exit 3, not the probe's traceback and exit 4
     _require("trimesh")

@@ -1,4 +1,6 @@
-"""The mesh file of ``surface-rings`` (OBJ, PLY, OFF, STL); its point files are read by ``numeric.pointsets.pointfiles``.
+"""Mesh files (OBJ, PLY, OFF, STL) for ``surface-rings`` and ``whitenoise_verify.surface_rings``.
+
+Point files are read by ``numeric.pointsets.pointfiles``.
 
 The mesh is read with meshio, which returns the file's vertices and index triples as
 written (STL's repeated corners merged), so a broken file is reported rather than
@@ -19,7 +21,7 @@ from whitenoise_verify.io import EnvironmentFailure
 MESH_FORMATS = {".obj": "obj", ".ply": "ply", ".off": "off", ".stl": "stl"}
 
 
-def _require(module: str):
+def require(module: str):
     import importlib
 
     try:
@@ -31,12 +33,12 @@ def _require(module: str):
 
 def require_surface_libraries() -> None:
     for module in ("scipy", "igl", "meshio", "threadpoolctl"):
-        _require(module)
+        require(module)
 
 
 def read_mesh(path: str):
     """The checked ``numeric.surfaces.mesh.Mesh`` of a mesh file, or a one-line InvalidArgument."""
-    meshio = _require("meshio")
+    meshio = require("meshio")
     from whitenoise_verify.numeric.surfaces.mesh import check_mesh
 
     file = Path(path)

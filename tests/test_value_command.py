@@ -1,0 +1,103 @@
+"""``whitenoise-verify value`` and the exact ``torus``: the exact value at a point, its digits, the form in N
+at that omega; omega read exactly in every spelling; bad input one line with exit 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+import sympy as sp
+
+from whitenoise_verify.numeric import exact_value
+
+
+def run(*argv):
+    return subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], capture_output=True, text=True)
+
+
+def test_the_issue_example_prints_the_exact_value_its_digits_and_the_form_in_N():
+    done = run("value", "variance", "--basis", "real", "--N", "64", "--omega", "1/2")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "variance, real basis, N = 64, omega = 1/2"
+    assert lines[1].split() == ["exact", "253/128"]  # 2 - 3/(2N) at N = 64, typed here
+    assert lines[2].split()[:2] == ["value", "1.97656250000000000000000000000"]
+    assert lines[3].split()[:4] == ["every", "N", "2", "-"] and "3/(2*N)" in lines[3]
+
+
+@pytest.mark.parametrize("spelling", ["1/4", "0.25", "2.5e-1", "+0.250", r"\frac{1}{4}", "1/2 - 1/4"])
+def test_omega_spellings_are_read_as_the_same_exact_rational(spelling):
+    done = run("value", "mean", "--N", "64", "--omega", spelling, "--json")
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert out["omega"] == "1/4" and out["exact"] == "1 + 504/pi^2"  # 1 + (N-1) sinc^2(pi/4) = 1 + 63*8/pi^2
+
+
+@pytest.mark.parametrize("omega,expected,w", [("sqrt(2)", "sqrt(2)", sp.sqrt(2)), ("pi/7", "pi/7", sp.pi / 7),
+                                              ("3", "3", sp.Integer(3)), ("-7/4", "-7/4", sp.Rational(-7, 4))])
+# a negative fraction is written --omega=-7/4 (argparse takes a bare -7/4 for an option)
+def test_irrational_and_negative_frequencies_and_their_digits(omega, expected, w):
+    done = run("value", "second-moment", "--basis", "real", "--N", "5", f"--omega={omega}", "--digits", "40", "--json")
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert out["omega"] == expected and out["digits"] == 40
+    assert len(out["value"].replace(".", "").replace("-", "").lstrip("0")) >= 39
+    reference = exact_value("second_moment", "real", 5, w if w.is_Rational else float(w), digits=40)
+    assert abs(float(out["value"]) - float(reference)) < 1e-12 * abs(float(reference))
+
+
+def test_the_digits_are_those_of_the_exact_value():
+    done = run("value", "variance", "--N", "64", "--omega", "0.3", "--digits", "50", "--json")
+    out = json.loads(done.stdout)
+    mpmath_value = exact_value("variance", "complex", 64, sp.Rational(3, 10), digits=60)
+    assert abs(sp.Float(out["value"], 50) - sp.Float(str(mpmath_value), 60)) < sp.Float("1e-47")
+
+
+def test_anisotropy_and_R_with_their_options():
+    done = run("value", "anisotropy-db", "--basis", "real", "--N", "64", "--omega", "1/2", "--K", "10")
+    assert done.returncode == 0 and "-7.0408944847" in done.stdout  # 10 log10((2 - 3/128)/10)
+    done = run("value", "R", "--N", "8", "--omega", "0.3", "--n", "1")
+    assert done.returncode == 0 and done.stdout.splitlines()[1].split() == ["exact", "1/8"]
+
+
+def test_torus_prints_exact_values():
+    done = run("torus", "1/4", "1/2", "--N", "4")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "torus, complex basis, omega = (1/4, 1/2), N = 4"
+    # E[P] = 1 + (N-1) sinc^2(pi/4) sinc^2(pi/2) = 1 + 3 (8/pi^2)(4/pi^2), typed here
+    assert lines[1].split("=")[1].strip() == "96/pi^4 + 1"
+    assert abs(float(lines[1].split("=")[2]) - float(1 + 96 / sp.pi**4)) < 1e-10
+    done = run("torus", "1", "0.37", "--N", "64")
+    assert "E[P]   = 1\n" in done.stdout and "Var P  = 63/64" in done.stdout
+
+
+BAD = [
+    (["value"], "the following arguments are required: QUANTITY, --N, --omega"),
+    (["value", "varience", "--N", "4", "--omega", "1"], "quantity='varience' is not known; allowed: mean,"),
+    (["value", "mean", "--N", "0", "--omega", "1"], "N=0 must be an integer >= 1"),
+    (["value", "mean", "--N", "x", "--omega", "1"], "N='x' is not an integer"),
+    (["value", "mean", "--N", "4", "--omega", "x"], "omega='x' is not a number (unknown name 'x')"),
+    (["value", "mean", "--N", "4", "--omega", "inf"], "omega='inf' must be a finite real number"),
+    (["value", "mean", "--N", "4", "--omega", "1/0"], "omega='1/0' divides by zero"),
+    (["value", "mean", "--N", "4", "--omega", "1e99999"], "omega='1e99999' is out of range"),
+    (["value", "mean", "--N", "4", "--omega", "sqrt(-2)"], "omega='sqrt(-2)' is not real"),
+    (["value", "mean", "--N", "4", "--omega", "E[P]"], "omega='E[P]' is not a number"),
+    (["value", "mean", "--N", "4", "--omega", "__import__('os')"], "omega=\"__import__('os')\" is not a number"),
+    (["value", "mean", "--N", "4", "--omega", "1" * 200], "is longer than 100 characters"),
+    (["value", "mean", "--N", "4", "--omega", "1", "--basis", "cos-cos"], "argument --basis: invalid choice"),
+    (["value", "mean", "--N", "4", "--omega", "1", "--digits", "0"], "digits=0 must be an integer >= 1 and <= 1000"),
+    (["value", "mean", "--N", "4", "--omega", "1", "--K", "3"], "K=3 is the anisotropy's number of runs"),
+    (["value", "anisotropy", "--N", "4", "--omega", "1"], "needs K"),
+    (["value", "S", "--N", "4", "--omega", "1", "--n", "5"], "n=5 must be at most N=4"),
+    (["torus", "1/4", "y"], "omega component 'y' is not a number"),
+    (["torus", "1/4", "1/2", "--digits", "2000"], "digits=2000 must be an integer >= 1 and <= 1000"),
+]
+
+
+@pytest.mark.parametrize("argv,needle", BAD, ids=range(len(BAD)))
+def test_bad_input_is_one_line_and_exit_2(argv, needle):
+    done = run(*argv)
+    assert done.returncode == 2, done.stderr
+    assert done.stdout == "" and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and needle in done.stderr, done.stderr
