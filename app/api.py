@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from whitenoise_verify import _pointsets
 from whitenoise_verify.derivations.errors import InvalidArgument
 
 __all__ = ["CheckResult", "InvalidArgument", "Rings", "check", "claims", "exact", "monte_carlo", "rings",
@@ -228,45 +228,6 @@ class Rings:
         return self.rows[i]
 
 
-def _paths(points) -> list | None:
-    if isinstance(points, (str, Path)):
-        return [points]
-    if isinstance(points, (list, tuple)) and points and all(isinstance(p, (str, Path)) for p in points):
-        return list(points)
-    return None
-
-
-def _point_sets(points, dims: int):
-    """``points`` as a float array (K, N, dims): one set (N, dims) or K of them; finite, or InvalidArgument."""
-    import numpy as np
-
-    try:
-        array = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidArgument(f"points must be an array of shape (K, N, {dims}) or (N, {dims}) of real numbers, "
-                              f"or point files") from None
-    if array.ndim == 2:
-        array = array[None]
-    if array.ndim != 3 or array.shape[2] != dims or array.shape[1] == 0 or array.shape[0] == 0:
-        raise InvalidArgument(f"points of shape {np.shape(points)} must have shape (K, N, {dims}) or (N, {dims}), "
-                              f"N >= 1")
-    bad = ~np.isfinite(array).all(axis=2)
-    if bad.any():
-        k, i = map(int, np.argwhere(bad)[0])
-        raise InvalidArgument(f"points[{k}][{i}] = {array[k, i].tolist()} is not finite")
-    return array
-
-
-def _layout(layout, n_samples: int, count: int):
-    from whitenoise_verify.numeric.pointsets.rings import psa_layout, width_layout
-
-    if isinstance(layout, str) and layout == "psa":
-        return psa_layout(n_samples)
-    if isinstance(layout, bool) or not isinstance(layout, (int, float, Fraction, str)):
-        raise InvalidArgument(f"layout={layout!r} must be 'psa' or a ring width (1, 2.5, '3/2')")
-    return width_layout(layout, count)
-
-
 def rings(points, layout="psa", *, basis: str = "complex", count: int = 8, wrap: bool = False) -> Rings:
     """Radial mean and anisotropy per ring of 2D point sets on the torus [0, 1)^2, with exact white noise beside.
 
@@ -277,8 +238,8 @@ def rings(points, layout="psa", *, basis: str = "complex", count: int = 8, wrap:
         psa's format, plain ``x y``, CSV or ``.npy``.
     layout : 'psa' or a width
         'psa': psa's default rings (width int(5 sqrt N) / int(0.5 int(5 sqrt N)) from
-        |k| = 0, k = 0 in ring 0); a width W (1, 2.5, '3/2'): ``count`` rings of width
-        W from |k| = 1, k = 0 left out (the document's rings).
+        ``|k| = 0``, k = 0 in ring 0); a width W (1, 2.5, '3/2'): ``count`` rings of
+        width W from ``|k| = 1``, k = 0 left out (the document's rings).
     basis : {'complex', 'cos-cos'}
     count : int
         Rings of a width layout.
@@ -288,7 +249,7 @@ def rings(points, layout="psa", *, basis: str = "complex", count: int = 8, wrap:
     Returns
     -------
     Rings
-        One row per ring: ``r_low``, ``r_high`` (integer |k|), ``vectors``,
+        One row per ring: ``r_low``, ``r_high`` (integer ``|k|``), ``vectors``,
         ``radial_mean``, ``anisotropy_db``, ... and the exact ``white_*`` values.
 
     Examples
@@ -304,28 +265,13 @@ def rings(points, layout="psa", *, basis: str = "complex", count: int = 8, wrap:
     >>> [row.vectors for row in r]
     [8, 16, 20]
     """
-    import numpy as np
-
-    from whitenoise_verify.numeric.pointsets.pointfiles import read_plane_points, read_point_sets
     from whitenoise_verify.numeric.pointsets.torus import check_grid_memory, grid_radius, measure_layout
 
-    paths = _paths(points)
-    if paths is not None:
-        _, stacked = read_point_sets(paths, read_plane_points, wrap=wrap)
-    else:
-        stacked = _point_sets(points, 2)
-        if wrap:
-            stacked = np.mod(stacked, 1.0)
-            stacked[stacked >= 1.0] = 0.0
-        outside = ~((stacked >= 0.0) & (stacked < 1.0)).all(axis=2)
-        if outside.any():
-            k, i = map(int, np.argwhere(outside)[0])
-            raise InvalidArgument(f"points[{k}][{i}] = {stacked[k, i].tolist()} is outside [0, 1)^2; "
-                                  f"wrap=True takes the coordinates modulo 1")
+    stacked = _pointsets.plane(points, wrap)
     if isinstance(count, bool) or not isinstance(count, int) or not count >= 1:
         raise InvalidArgument(f"count={count!r} must be an integer >= 1")
     runs_k, n_samples, _ = stacked.shape
-    chosen = _layout(layout, n_samples, count)
+    chosen = _pointsets.layout(layout, n_samples, count)
     check_grid_memory(grid_radius(chosen), n_samples)
     rows, _ = measure_layout(basis, stacked, chosen)
     return Rings("torus", n_samples, runs_k, basis, tuple(rows), chosen)
@@ -363,27 +309,11 @@ def sphere_rings(points, lmax: int = 16, *, normalize: bool = False) -> Rings:
     >>> round(r[1].white_anisotropy_db, 3)  # l = 2, K = 10, N = 500: near 10 log10(0.2)
     -6.992
     """
-    import numpy as np
-
-    from whitenoise_verify.numeric.pointsets.pointfiles import SPHERE_TOLERANCE, read_point_sets, read_sphere_points
     from whitenoise_verify.numeric.pointsets.sphere import measure_degrees
 
     if isinstance(lmax, bool) or not isinstance(lmax, int) or not 1 <= lmax <= 64:
         raise InvalidArgument(f"lmax={lmax!r} must be an integer from 1 to 64")
-    paths = _paths(points)
-    if paths is not None:
-        _, stacked = read_point_sets(paths, read_sphere_points, normalize=normalize)
-    else:
-        stacked = _point_sets(points, 3)
-        norms = np.sqrt((stacked**2).sum(axis=2))
-        off = (norms == 0) if normalize else ~(np.abs(norms - 1.0) <= SPHERE_TOLERANCE)
-        if off.any():
-            k, i = map(int, np.argwhere(off)[0])
-            hint = "the zero vector has no direction" if normalize else "normalize=True scales the vectors onto it"
-            raise InvalidArgument(f"points[{k}][{i}] = {stacked[k, i].tolist()} has |x| = {float(norms[k, i])!r}, "
-                                  f"off the unit sphere by more than {SPHERE_TOLERANCE:g}; {hint}")
-        if normalize:
-            stacked = stacked / norms[..., None]
+    stacked = _pointsets.sphere(points, normalize)
     runs_k, n_samples, _ = stacked.shape
     return Rings("sphere", n_samples, runs_k, "real spherical harmonics", tuple(measure_degrees(stacked, lmax)))
 
@@ -447,13 +377,7 @@ def surface_rings(mesh, points, *, modes: int = 48, band_width: float | None = N
                               f"with .vertices and .faces")
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or not 0 < tolerance < math.inf:
         raise InvalidArgument(f"tolerance={tolerance!r} must be a finite number > 0")
-    paths = _paths(points)
-    if paths is not None:
-        from whitenoise_verify.numeric.pointsets.pointfiles import read_point_sets, read_space_points
-
-        _, stacked = read_point_sets(paths, read_space_points)
-    else:
-        stacked = _point_sets(points, 3)
+    stacked = _pointsets.space(points)
     runs_k, n_samples, _ = stacked.shape
     triangles, barycentric, distance = locate(checked, stacked.reshape(-1, 3))
     far = ~(distance <= tolerance * checked.size)

@@ -185,4 +185,4 @@ def test_scheduler_without_the_dask_extra_names_the_extra_and_exits_3(monkeypatc
     assert main(["montecarlo", "--scheduler", "tcp://127.0.0.1:8786", "--runs", "2000"]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["whitenoise-verify: error: montecarlo --scheduler needs the optional extra: "
-                   "pip install 'whitenoise-verify[dask]' (module 'distributed' is missing)"]
+                   "from a clone, pip install -c constraints.txt '.[dask]' (module 'distributed' is missing)"]

@@ -218,7 +218,7 @@ def dask_cluster(address: str, timeout: float = DASK_TIMEOUT_S):
         from whitenoise_verify.io.exits import EnvironmentFailure
 
         raise EnvironmentFailure("montecarlo --scheduler needs the optional extra: "
-                                 "pip install 'whitenoise-verify[dask]' (module 'distributed' is missing)") from None
+                                 "from a clone, pip install -c constraints.txt '.[dask]' (module 'distributed' is missing)") from None
     try:
         client = Client(address, timeout=timeout, set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as error:

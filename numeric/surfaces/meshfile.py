@@ -27,8 +27,8 @@ def require(module: str):
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise EnvironmentFailure(f"surface-rings needs the optional extra: pip install 'whitenoise-verify[surfaces]' "
-                                 f"(module {module!r} is missing)") from None
+        raise EnvironmentFailure("surface-rings needs the optional extra: from a clone, "
+                                 f"pip install -c constraints.txt '.[surfaces]' (module {module!r} is missing)") from None
 
 
 def require_surface_libraries() -> None:
