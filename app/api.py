@@ -61,11 +61,15 @@ class CheckResult:
         return self.set.words
 
     def contains(self, omega, N: int = 1) -> bool:
-        """Whether the statement holds exactly at omega (a pair on the torus) and N; omega read as ``exact`` reads it."""
+        """Whether the statement holds exactly at omega (one value per component: a pair on the torus) and N.
+
+        Each value is read as ``exact`` reads omega: an int, a Fraction, a SymPy number or text.
+        """
         from whitenoise_verify.derivations.values import exact_number
 
         point = tuple(omega) if isinstance(omega, (tuple, list)) else (omega,)
-        return self.set.contains(tuple(exact_number(w) for w in point) if self.torus else exact_number(point[0]), N)
+        exact_point = tuple(exact_number(w) for w in point)
+        return self.set.contains(exact_point if len(exact_point) > 1 else exact_point[0], N)
 
     def as_json(self) -> dict:
         return {"statement": self.statement, "basis": self.basis, "torus": self.torus, "verdict": self.verdict,
@@ -115,7 +119,7 @@ def check(statement, basis: str = "complex", *, torus: bool = False, precision: 
     from whitenoise_verify.derivations.verdicts import Claim, check as decide
 
     if isinstance(statement, Claim):
-        claim, shown, torus = statement, statement.id, len(statement.components) == 2
+        claim, shown, torus = statement, statement.id, statement.names == ("omega_1", "omega_2")
     else:
         from whitenoise_verify.derivations.statements import as_text, user_claim
 

@@ -173,6 +173,8 @@ def test_check_on_the_torus_and_of_a_document_claim():
     eq16 = next(c for c in document_claims() if c.id == "eq16")
     result = check(eq16)
     assert result.verdict == "exact under condition" and result.contains("3/4") and not result.contains("1/2")
+    eq13 = check(next(c for c in document_claims() if c.id == "eq13"))  # its components are m and n
+    assert not eq13.torus and eq13.contains((1, 0)) and not eq13.contains((0, 0))
 
 
 def test_check_reads_latex_and_honours_the_precision():
