@@ -44,29 +44,30 @@ def directory() -> Path:
     return Path(base) / "whitenoise-verify"
 
 
-def path() -> Path:
-    return directory() / f"forms-{source_key()}.pickle"
+def path(kind: str = "forms") -> Path:
+    """The cache file of one kind of derived form (``forms``: the claims' sides; ``written``: their printed forms)."""
+    return directory() / f"{kind}-{source_key()}.pickle"
 
 
-def load() -> dict | None:
+def load(kind: str = "forms") -> dict | None:
     """The cached forms for this very derivation, or None (absent, disabled or unreadable)."""
     if not enabled():
         return None
     try:
-        with open(path(), "rb") as handle:
+        with open(path(kind), "rb") as handle:
             return pickle.load(handle)
     except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ValueError):
         return None
 
 
-def store(forms: dict) -> None:
+def store(forms: dict, kind: str = "forms") -> None:
     """Write the forms atomically; a cache that cannot be written is simply not kept."""
     if not enabled():
         return
-    target = path()
+    target = path(kind)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=".forms-", suffix=".part")
+        handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{kind}-", suffix=".part")
         try:
             with os.fdopen(handle, "wb") as out:
                 pickle.dump(forms, out, protocol=pickle.HIGHEST_PROTOCOL)

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from whitenoise_verify.derivations import latex, report
+from whitenoise_verify.derivations import latex_document, report
 from whitenoise_verify.derivations import InvalidArgument
 from whitenoise_verify.numeric import exact_value, grid_periodogram, periodogram
 from whitenoise_verify.numeric import validation
@@ -214,7 +214,7 @@ def test_good_sample_and_frequency_types_are_accepted():
 # --- failing environments: exit 3, one line, nothing half-written -------------------------------------------
 
 def _small_document(size: int = 1000):
-    return lambda: ("x" * size, {"eq01.tex": "y"})
+    return lambda tags="document": ("x" * size, {"eq01.tex": "y"})
 
 
 def _disk_full(self, data):
@@ -223,7 +223,7 @@ def _disk_full(self, data):
 
 
 def test_full_disk_under_latex_is_exit_3_naming_the_file_not_the_temporary(workdir, monkeypatch, capsys):
-    monkeypatch.setattr(latex, "document", _small_document())
+    monkeypatch.setattr(latex_document, "document", _small_document())
     monkeypatch.setattr(pathlib.Path, "write_bytes", _disk_full)
     assert main(["latex", "-o", "out"]) == ENVIRONMENT
     line = _one_error_line(capsys.readouterr().err)

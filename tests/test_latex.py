@@ -1,4 +1,4 @@
-"""LaTeX of every formula, the PDF build, the figures, and atomic output."""
+"""LaTeX of every formula, the snippets a paper inputs, the PDF build, the figures, and atomic output."""
 
 import os
 import re
@@ -9,8 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from whitenoise_verify.derivations import claims
-from whitenoise_verify.derivations.latex import document, latex, snippet_name, text
+from whitenoise_verify.derivations import claims, latex_notation
+from whitenoise_verify.derivations.latex import latex, snippet_latex, snippet_name
+from whitenoise_verify.derivations.latex_document import document
+from whitenoise_verify.derivations.prose import latex_prose
 from whitenoise_verify.commands import outputs
 from whitenoise_verify.commands.cli import main
 
@@ -20,39 +22,105 @@ def built():
     return document()
 
 
+@pytest.fixture(scope="module")
+def untagged():
+    return document("none")
+
+
 def test_every_numbered_equation_is_tagged_once(built):
     tex, _ = built
     tags = re.findall(r"\\tag\{(\d+)\}", tex)
     assert sorted(map(int, tags)) == list(range(1, 20))
 
 
-def test_every_claim_has_a_section_a_snippet_and_a_table_row(built):
-    tex, snippets = built
+def test_tags_none_leaves_the_numbers_to_the_paper(untagged):
+    tex, files = untagged
+    assert r"\tag{" not in tex and not any(r"\tag{" in body for body in files.values())
+    assert r"\label{wv:eq19:printed}" in files["eq19.tex"]  # still numbered, by the paper's counter
+
+
+def test_every_claim_has_two_snippets_a_section_and_a_table_row(built):
+    tex, files = built
     for claim in claims():
-        assert snippet_name(claim.id) in snippets
-        assert f"\\texttt{{{text(claim.id)}}}" in tex
-    assert {f"eq{k:02d}.tex" for k in range(1, 20)} <= set(snippets)
-    assert "verdicts.tex" in snippets and snippets["verdicts.tex"].count("\\\\") == len(claims()) + 1
+        assert snippet_name(claim.id) in files and snippet_name(claim.id, "formula") in files
+        assert claim.id.replace("_", r"\_\allowbreak{}") in tex
+    assert {f"eq{k:02d}.formula.tex" for k in range(1, 20)} <= set(files)
+    assert files["verdicts.tex"].count("\\\\") == len(claims()) + 1
+    assert "whitenoise-verify.sty" in files
+
+
+def test_a_formula_snippet_is_one_labelled_equation_and_nothing_else(built):
+    _, files = built
+    for claim in claims():
+        body = files[snippet_name(claim.id, "formula")]
+        code = "\n".join(line for line in body.splitlines() if not line.startswith("%"))
+        assert code.startswith(r"\begin{equation}\label{wv:" + claim.id + "}") and code.endswith(r"\end{equation}")
+        assert code.count(r"\begin{equation}") == 1 and r"\tag" not in code, claim.id
+        assert not re.search(r"\\(noindent|textit|textbf|paragraph)", code), claim.id
 
 
 def test_formulas_are_sympy_latex_of_the_checked_expressions(built):
-    tex, _ = built
+    _, files = built
     by_id = {c.id: c for c in claims()}
-    assert latex(by_id["eq6"].statement.rhs) in tex
-    assert latex(by_id["eq6"].rebuilt().rhs) in tex
+    assert snippet_latex(by_id["eq6"].statement.rhs) in files["eq06.tex"]
     assert "\\operatorname{sinc}" not in latex(by_id["eq8"].rebuilt().rhs)  # abbreviated to s_k
-    assert "s_{1}" in latex(by_id["eq8"].rebuilt().rhs)
+    assert "s_{1}" in latex(by_id["eq8"].rebuilt().rhs) and r"\wvs{1}" in snippet_latex(by_id["eq8"].rebuilt().rhs)
+
+
+def test_eq19_is_printed_as_the_documents_terms_plus_the_residual_by_powers_of_N(built):
+    _, files = built
+    body = files["eq19.formula.tex"]
+    assert r"\Var P(\omega)\wvbasis{r} &= 2 - \frac{3}{2 N} - 8 N \wvs{2}^{2}" in body
+    assert r"\frac{1}{6 N}" in body or r"{6 N}" in body
+
+
+def test_the_style_file_defines_every_macro_the_snippets_use(built):
+    _, files = built
+    used = {m for name, body in files.items() if name.endswith(".tex") for m in re.findall(r"\\(wv[a-z]+|sinc|Var|E)\b", body)}
+    defined = {name[1:] for name, *_ in (*latex_notation.PROVIDED, *latex_notation.OWN)}
+    assert used <= defined and {"sinc", "Var", "E", "wvs", "wvbasis"} <= used
+    sty = files["whitenoise-verify.sty"]
+    assert r"\ProvidesPackage{whitenoise-verify}" in sty and r"\providecommand{\E}" in sty
 
 
 @pytest.mark.parametrize("plain,typeset", [
-    ("omega != 0", r"$\omega$ $\neq$ 0"),
-    ("N -> oo", r"N $\to$ $\infty$"),
+    ("omega != 0", r"$\omega \neq 0$"),
+    ("as N -> oo", r"as $N \to \infty$"),
+    ("S_m ~ 3 and R_m = 1", r"$S_m \sim 3$ and $R_m = 1$"),
+    ("omega_1 = 3/10, omega_2 = 1/2", r"$\omega_1 = 3/10, \omega_2 = 1/2$"),
     ("a_b {c} 50% #1 &", r"a\_b \{c\} 50\% \#1 \&"),
-    ("|F|^2", r"$|$F$|$\^{}2"),
+    ("|F|^2", r"$|F|^2$"),
     ("zoom boomega", "zoom boomega"),
+    ("the induction's base case, Eq. 6", "the induction's base case, Eq. 6"),
+    ("off by 0.0103 (N -> oo for 2 omega a nonzero integer), within +-0.5",
+     r"off by 0.0103 ($N \to \infty$ for $2\omega$ a nonzero integer), within $\pm0.5$"),
+    ("left side (0.891007 - 0.45399j)", r"left side $(0.891007 - 0.45399\,i)$"),
+    ('"the same with Eq. 5"', "``the same with Eq. 5''"),
 ])
-def test_text_escaping(plain, typeset):
-    assert text(plain) == typeset
+def test_prose_becomes_text_with_its_formulas_as_math(plain, typeset):
+    assert latex_prose(plain) == typeset
+
+
+def test_no_verdict_word_is_repeated_and_the_documents_prose_is_math(built):
+    tex, _ = built
+    assert "false as written. false as written" not in tex.lower()
+    assert r"\~{}" not in tex and r"S\_m" not in tex
+    assert r"$S_m \sim 3$ and $R_m = 1$" in tex
+    assert r"omega\_1" not in tex and "omega_1" not in tex.replace(r"\omega_1", "")
+
+
+def test_the_summary_comes_first_and_counts_the_verdicts(built):
+    from whitenoise_verify.derivations import report, summary
+
+    tex, _ = built
+    first = tex.index(r"\section*{Summary")
+    assert first < tex.index(r"\section*{All verdicts}") < tex.index(r"\section*{The derivation, step by step}")
+    counted = summary.counts(summary.document_rows(report.rows()))
+    part = tex[first:tex.index(r"\section*{All verdicts}")]
+    for verdict, n in counted.items():
+        if n:
+            assert f"{n} & {verdict} &" in part
+    assert "1 false statement that matters: Eq. 13" in part
 
 
 def _pdf_or_skip():
@@ -62,7 +130,14 @@ def _pdf_or_skip():
         pytest.skip("pdflatex is not installed here (Debian: texlive-latex-base); CI installs it")
 
 
-def test_latex_command_compiles_a_pdf_with_every_equation(tmp_path, capsys):
+def _pdflatex(directory, name: str) -> str:
+    done = subprocess.run(["pdflatex", "-halt-on-error", "-interaction=nonstopmode", name], cwd=directory,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-3000:]
+    return (directory / name.replace(".tex", ".log")).read_text(errors="replace")
+
+
+def test_latex_command_compiles_a_pdf_whose_first_page_is_the_summary(tmp_path, capsys):
     _pdf_or_skip()
     assert main(["latex", "-o", str(tmp_path), "--pdf"]) == 0
     pdf = tmp_path / "derivation.pdf"
@@ -70,21 +145,48 @@ def test_latex_command_compiles_a_pdf_with_every_equation(tmp_path, capsys):
     pages = int(re.search(r"\((\d+) pages", capsys.readouterr().out).group(1))
     assert pages >= 8
     assert not list(tmp_path.glob(".*.part"))
-    # The snippets go into a paper as the README says: \input them under amsmath.
+    # Built again here to read its log and aux: nothing is wider than the page, the summary is page 1.
+    tex = (tmp_path / "derivation.tex").read_text()
+    probe = tmp_path / "probe"
+    probe.mkdir()
+    marked = tex.replace(r"\clearpage" + "\n" + r"\section*{All verdicts}",
+                         r"\label{wv:summary-end}\clearpage" + "\n" + r"\section*{All verdicts}\label{wv:table}", 1)
+    (probe / "derivation.tex").write_text(marked)
+    log = _pdflatex(probe, "derivation.tex")
+    assert "Overfull \\hbox" not in log, re.findall(r"Overfull \\hbox.*", log)[:5]
+    aux = (probe / "derivation.aux").read_text()
+    assert re.search(r"\\newlabel\{wv:summary-end\}\{\{[^}]*\}\{1\}", aux)  # the summary ends on page 1
+    assert re.search(r"\\newlabel\{wv:table\}\{\{[^}]*\}\{2\}", aux)  # the verdict table starts on page 2
+
+
+def test_every_snippet_compiles_in_a_minimal_article_with_the_style_file(tmp_path):
+    """What docs/latex.md tells an author: \\usepackage{whitenoise-verify}, then \\input any snippet."""
+    _pdf_or_skip()
+    assert main(["latex", "-o", str(tmp_path)]) == 0
+    formulas = sorted(p.name[:-4] for p in tmp_path.glob("*.formula.tex"))
+    assert len(formulas) == len(claims())
     paper = tmp_path / "paper.tex"
-    paper.write_text("\\documentclass{article}\\usepackage{amsmath,amssymb,longtable}\\begin{document}\n"
-                     "\\input{eq05}\\input{eq17}\\input{verdicts}\n\\end{document}\n")
-    done = subprocess.run(["pdflatex", "-halt-on-error", "-interaction=nonstopmode", "paper.tex"],
-                          cwd=tmp_path, capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout[-2000:]
+    paper.write_text("\\documentclass{article}\n\\usepackage{whitenoise-verify}\n\\begin{document}\n"
+                     "As (\\ref{wv:eq19}) shows, \\wvnotation.\n"
+                     + "".join(f"\\input{{{name}}}\n" for name in formulas) + "\\end{document}\n")
+    log = _pdflatex(tmp_path, "paper.tex")
+    _pdflatex(tmp_path, "paper.tex")  # the second run resolves \ref
+    assert "Overfull \\hbox" not in log, re.findall(r"Overfull \\hbox.*", log)[:5]
+    assert "undefined" not in _pdflatex(tmp_path, "paper.tex").lower()
+    annotated = tmp_path / "annotated.tex"
+    annotated.write_text("\\documentclass{article}\n\\usepackage[sinc]{whitenoise-verify}\n\\begin{document}\n"
+                         + "".join(f"\\input{{{snippet_name(c.id)[:-4]}}}\n" for c in claims())
+                         + "\\input{verdicts}\n\\end{document}\n")
+    _pdflatex(tmp_path, "annotated.tex")
 
 
 @pytest.fixture
 def short_document(monkeypatch):
-    """The latex command's output without the 10 s of building the real document."""
-    from whitenoise_verify.derivations import latex
+    """The latex command's output without the seconds of building the real document."""
+    from whitenoise_verify.derivations import latex_document
 
-    monkeypatch.setattr(latex, "document", lambda: ("\\documentclass{article}", {"eq01.tex": "x"}))
+    monkeypatch.setattr(latex_document, "document",
+                        lambda tags="document": ("\\documentclass{article}", {"eq01.tex": "x"}))
 
 
 def test_pdf_request_without_tex_is_exit_3_and_removes_an_older_pdf(tmp_path, monkeypatch, capsys, short_document):
@@ -145,22 +247,35 @@ def spectrum():
 
 def test_spectrum_figure_shows_points_on_the_exact_curves_and_the_document_levels(spectrum):
     for ax in spectrum.axes:
-        assert ax.get_xlabel() in ("", "frequency omega") and ax.get_ylabel()
+        assert ax.get_xlabel() in ("", r"frequency $\omega$") and ax.get_ylabel()
         assert ax.get_legend() is not None
     legends = " ".join(t.get_text() for ax in spectrum.axes for t in ax.get_legend().get_texts())
     assert "-10 dB" in legends and "-7 dB" in legends and "1.0 line" in legends
     aniso = spectrum.axes[2]  # complex basis, anisotropy in dB
     lines = {line.get_label(): line for line in aniso.get_lines()}
-    points, curve = lines["Monte Carlo, K = 10"], lines["exact, K = 10"]
+    points, curve = lines["Monte Carlo, $K = 10$"], lines["exact, $K = 10$"]
     expected = np.interp(points.get_xdata(), curve.get_xdata(), curve.get_ydata())
     far = points.get_xdata() > 2  # beyond the low-frequency dips, where the curve is smooth
     assert np.median(np.abs(points.get_ydata()[far] - expected[far])) < 0.6  # dB; 400 repetitions
     assert "seed 0" in " ".join(t.get_text() for t in spectrum.texts)
 
 
-def test_plot_command_writes_png_and_pdf(tmp_path):
-    assert main(["plot", "-o", str(tmp_path)]) == 0
-    for name in ("radial-mean-anisotropy", "sufficiently-large-omega"):
-        assert (tmp_path / f"{name}.png").read_bytes().startswith(b"\x89PNG")
-        assert (tmp_path / f"{name}.pdf").read_bytes().startswith(b"%PDF")
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+def test_plot_command_writes_every_figure_with_a_progress_bar_that_ends_full(tmp_path, monkeypatch):
+    import tqdm
+
+    bars = []
+
+    class Recorded(tqdm.tqdm):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **{**kwargs, "disable": False})
+            bars.append(self)
+
+    monkeypatch.setattr(tqdm, "tqdm", Recorded)
+    assert main(["plot", "-o", str(tmp_path / "new" / "dir")]) == 0  # the directory is made, as latex -o does
+    out = tmp_path / "new" / "dir"
+    for name in ("radial-mean-anisotropy", "sufficiently-large-omega", "sphere-per-degree", "torus-rings"):
+        assert (out / f"{name}.png").read_bytes().startswith(b"\x89PNG")
+        assert (out / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+    (bar,) = bars
+    assert bar.n == bar.total > 10

@@ -232,7 +232,7 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("torus-rings {d}/a-file", 2, "a-file: no points in the file", None),
     ("torus-rings {d}/cut16.txt", 2, "cut16.txt: starts with a UTF-16 byte-order mark but is not UTF-16", None),
     ("torus-rings {f} --json --csv", 2, "not allowed with argument", None),
-    ("torus-rings {f} --plot {d}/nodir/out", 2, "--plot", "nodir"),
+    ("torus-rings {f} --plot {d}/a-file/out", 2, "--plot '", None),  # a missing directory is made; a file is not one
     ("torus-rings {f} --basis cos-sin", 2, "invalid choice", None),
     ("torus-rings {f} --band-sets 5 --plot {d}/p", 2, "band-sets=5 must be an integer >= 10", "p.png"),
     ("sphere-rings {d}/off.xyz", 2, "off.xyz:1: point (0.0, 0.0, 2.0) has |x| = 2.0, off the unit sphere", None),

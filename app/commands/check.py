@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from whitenoise_verify.derivations.errors import InvalidArgument
-from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, OutputError, write_atomic
+from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, output_file, write_atomic
 from whitenoise_verify.commands import identity
 
 BASES = ("complex", "real", "cos-cos")
@@ -261,7 +261,7 @@ def run_file(args) -> int:
     path = Path(args.statement)
     entries = read_claims(path)
     if args.junit_xml:
-        _check_writable(Path(args.junit_xml))
+        output_file(args.junit_xml, "--junit-xml")  # its directory made before any work, as latex -o does
     # Read every statement first: a usage error stops the run before anything is checked.
     claims = []
     for e in entries:
@@ -293,11 +293,6 @@ def run_file(args) -> int:
               + (f"; wrote the expectations to {path} (comments are not kept)" if args.record else "")
               + (f"; JUnit report {args.junit_xml}" if args.junit_xml else ""))
     return EXIT_DIFFERS if differ else EXIT_OK
-
-
-def _check_writable(path: Path) -> None:
-    if not path.parent.is_dir():
-        raise OutputError(f"--junit-xml {str(path)!r}: directory {str(path.parent)!r} does not exist")
 
 
 def _is_file(statement: str) -> bool:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import sys
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import exits
@@ -35,7 +36,13 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -> int:
+def _width(wide: bool) -> int | None:
+    from whitenoise_verify.commands.columns import WIDTH
+
+    return None if wide else WIDTH
+
+
+def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, wide: bool = False) -> int:
     from whitenoise_verify.derivations.report import rows
 
     from whitenoise_verify.commands import symbolic_report
@@ -46,21 +53,23 @@ def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -
     elif markdown:
         print(symbolic_report.markdown(table), end="")
     else:
-        print(symbolic_report.text(table, verbose=verbose))
+        print(symbolic_report.text(table, verbose=verbose, width=_width(wide)))
     return EXIT_OK if all(r.matches for r in table) else EXIT_MISMATCH
 
 
-def run_latex(directory: str, pdf: bool) -> int:
-    from whitenoise_verify.derivations.latex import document
+def run_latex(directory: str, pdf: bool, tags: str = "document") -> int:
+    from whitenoise_verify.derivations.latex_document import document
 
     from whitenoise_verify.commands.outputs import build_pdf, output_directory, write_atomic
 
     out = output_directory(directory)
-    text, snippets = document()
+    text, files = document(tags)
     tex = write_atomic(out / "derivation.tex", text)
-    for name, body in snippets.items():
+    for name, body in files.items():
         write_atomic(out / name, body)
-    print(f"wrote {tex} and {len(snippets)} snippets ({', '.join(list(snippets)[:3])}, ...) in {out}")
+    formulas = sum(name.endswith(".formula.tex") for name in files)
+    print(f"wrote {tex}, {formulas} formula snippets (eq01.formula.tex, ...), {formulas} annotated ones "
+          f"(eq01.tex, ...), verdicts.tex and whitenoise-verify.sty in {out}")
     if not pdf:
         return EXIT_OK
     built, pages = build_pdf(tex)  # no TeX, or TeX failing: EnvironmentFailure, exit 3
@@ -68,16 +77,46 @@ def run_latex(directory: str, pdf: bool) -> int:
     return EXIT_OK
 
 
-def run_plot(directory: str, seed: int) -> int:
-    from whitenoise_verify.numeric.plots.figures import figures
+PLOT_FORMATS = ("png", "pdf", "svg")
+PLOT_N_MAX, PLOT_K_MAX = 4096, 100  # the spectrum figure draws 400 K sets of N points at 96 frequencies
+PLOT_DPI_RANGE = (50, 1200)
+
+
+def run_plot(directory: str, seed: int, n_samples: int | None = None, runs_k: int = 10, dpi: int = 150,
+             formats: tuple[str, ...] = ("png", "pdf")) -> int:
+    import matplotlib.pyplot as plt
+    from tqdm import tqdm
+
+    from whitenoise_verify.numeric.plots.figures import figures, work_units
 
     from whitenoise_verify.commands.outputs import output_directory, save_figure_atomic
 
     out = output_directory(directory)
-    for name, figure in figures(seed=seed):
-        for suffix in (".png", ".pdf"):
-            print(f"wrote {save_figure_atomic(figure, out / (name + suffix))}")
+    with tqdm(total=work_units(runs_k), desc="plot", unit="part", file=sys.stderr, delay=1.0, disable=None) as bar:
+        for name, figure in figures(seed=seed, n_samples=n_samples, runs_k=runs_k, tick=bar.update):
+            for suffix in dict.fromkeys(formats):
+                bar.write(f"wrote {save_figure_atomic(figure, out / f'{name}.{suffix}', dpi=dpi)}", file=sys.stdout)
+            plt.close(figure)
     return EXIT_OK
+
+
+def _plot_samples(value: int) -> int:
+    if not 2 <= value <= PLOT_N_MAX:
+        raise InvalidArgument(f"N={value} must be from 2 (an anisotropy needs two samples) to {PLOT_N_MAX}")
+    return value
+
+
+def _plot_runs(value: int) -> int:
+    if not 1 <= value <= PLOT_K_MAX:
+        raise InvalidArgument(f"K={value} must be from 1 to {PLOT_K_MAX}")
+    return value
+
+
+def _plot_dpi(value: int) -> int:
+    low, high = PLOT_DPI_RANGE
+    if not low <= value <= high:
+        raise InvalidArgument(f"dpi={value} must be from {low} to {high}")
+    return value
 
 
 def run_sphere(l: int, m: int, n_samples: int) -> int:
@@ -161,21 +200,38 @@ def parser() -> argparse.ArgumentParser:
                    help="print the version and exit")
     p.add_argument("--verbose", action="store_true",
                    help="without a command: every claim's details and the full Monte Carlo tables")
+    p.add_argument("--wide", action="store_true",
+                   help="without a command: one line per row and sentence, however long (default: 100 columns)")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
     sym.add_argument("--markdown", action="store_true", help="print the verdict table as the README shows it")
     sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
                      help="after the summary table, each claim's statement, rebuilt form and reason")
+    sym.add_argument("--wide", action="store_true", default=argparse.SUPPRESS,
+                     help="one line per row and sentence, however long (default: within 100 columns)")
     montecarlo_command.add_parser(sub)
-    tex = sub.add_parser("latex", help="write derivation.tex, one snippet per equation and the verdict table")
-    tex.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
+    tex = sub.add_parser("latex", help="write derivation.tex, two snippets per claim (eq19.formula.tex, eq19.tex), "
+                                       "the verdict table and whitenoise-verify.sty")
+    tex.add_argument("-o", dest="directory", default="out", help="output directory, created if needed (default ./out)")
     tex.add_argument("--pdf", action="store_true",
                      help="also compile derivation.pdf with pdflatex or latexmk (exit 3 if neither works)")
-    plot = sub.add_parser("plot", help="draw the radial mean, anisotropy and threshold figures (PNG and PDF)")
-    plot.add_argument("-o", dest="directory", default="out", help="output directory (default ./out)")
+    tex.add_argument("--tags", choices=("document", "none"), default="document",
+                     help="document: the printed equations carry the document's numbers (\\tag{19}); none: they "
+                          "are numbered by the paper that inputs them (default document)")
+    plot = sub.add_parser("plot", help="draw the radial mean, anisotropy, threshold, sphere and torus figures")
+    plot.add_argument("-o", dest="directory", default="out", help="output directory, created if needed (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
+    plot.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _plot_samples), default=None,
+                      help=f"samples per point set of the spectrum, sphere and torus figures, 2 to {PLOT_N_MAX} "
+                           "(default: 64, and 16 on the sphere)")
+    plot.add_argument("--K", dest="runs_k", type=_argument("K", int, "an integer", _plot_runs), default=10,
+                      help=f"averaged periodograms, 1 to {PLOT_K_MAX} (default 10, the document's)")
+    plot.add_argument("--dpi", type=_argument("dpi", int, "an integer", _plot_dpi), default=150,
+                      help=f"resolution of PNG files, {PLOT_DPI_RANGE[0]} to {PLOT_DPI_RANGE[1]} (default 150)")
+    plot.add_argument("--format", dest="formats", action="append", choices=PLOT_FORMATS,
+                      help="file format, repeatable: pdf, png, svg (default png and pdf)")
     sphere = sub.add_parser("sphere", help="kappa_lm and Var P of a real spherical harmonic, exactly")
     sphere.add_argument("l", type=_argument("l", int, "an integer", lambda v: v),
                         help=f"degree, 1 <= l <= {SPHERE_L_MAX}")
@@ -206,11 +262,11 @@ def _register(sub, module) -> None:
         _MODULE_RUNNERS[name] = module.run
 
 
-def _montecarlo_text(result, verbose: bool) -> str:
+def _montecarlo_text(result, verbose: bool, width: int | None = None) -> str:
     """The Monte Carlo report: a summary by group by default, every check with ``verbose``."""
     from whitenoise_verify.commands import montecarlo_report
 
-    return montecarlo_report.text(result, verbose=verbose)
+    return montecarlo_report.text(result, verbose=verbose, width=width)
 
 
 def _montecarlo_verdict(result) -> str:
@@ -223,34 +279,37 @@ def _montecarlo_verdict(result) -> str:
     return line
 
 
-def run_everything(verbose: bool = False) -> int:
-    """The main command: the verdicts' summary table, the Monte Carlo summary, a two-line verdict."""
+def run_everything(verbose: bool = False, wide: bool = False) -> int:
+    """The main command: the verdicts' summary table, the Monte Carlo summary, then the scientific verdict
+    (the document's statements counted, the false ones that matter) and the two regression lines."""
     from whitenoise_verify.derivations.report import rows
 
-    from whitenoise_verify.commands import symbolic_report
+    from whitenoise_verify.commands import columns, symbolic_report
 
+    width = _width(wide)
     table = rows()
-    print(symbolic_report.summary_table(table))
+    print(symbolic_report.summary_table(table, width))
     if verbose:
-        print("\n" + symbolic_report.details(table))
+        print("\n" + symbolic_report.details(table, width))
     print()
     result = montecarlo_command.campaign(0, montecarlo_command.DEFAULT_RUNS, montecarlo_command.default_workers())
-    print(_montecarlo_text(result, verbose))
+    print(_montecarlo_text(result, verbose, width))
     print()
-    print(f"symbolic:    {symbolic_report.verdict_line(table)}")
-    print(f"Monte Carlo: {_montecarlo_verdict(result)}")
+    print(symbolic_report.science_lines(table, width))
+    print(columns.wrapped(f"symbolic:    {symbolic_report.verdict_line(table)}", width))
+    print(columns.wrapped(f"Monte Carlo: {_montecarlo_verdict(result)}", width))
     return EXIT_OK if all(r.matches for r in table) and result.ok else EXIT_MISMATCH
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown, getattr(a, "wide", False)),
     "montecarlo": montecarlo_command.run,
-    "latex": lambda a: run_latex(a.directory, a.pdf),
-    "plot": lambda a: run_plot(a.directory, a.seed),
+    "latex": lambda a: run_latex(a.directory, a.pdf, a.tags),
+    "plot": lambda a: run_plot(a.directory, a.seed, a.n_samples, a.runs_k, a.dpi, tuple(a.formats or ("png", "pdf"))),
     "sphere": lambda a: run_sphere(a.l, a.m, a.n_samples),
     "torus": lambda a: run_torus(a.omega, a.basis, a.n_samples),
     "bench": lambda a: run_bench(a.repeat),
-    None: lambda a: run_everything(a.verbose),
+    None: lambda a: run_everything(a.verbose, a.wide),
 }
 
 OWN_PACKAGES = ("whitenoise_verify",)

@@ -68,6 +68,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                          "[dask] extra); results are bitwise those of a local run")
     mc.add_argument("--json", action="store_true", help="print every check as JSON")
     mc.add_argument("--verbose", action="store_true", help="print every check, not only the summary by group")
+    mc.add_argument("--wide", action="store_true",
+                    help="one line per check and sentence, however long (default: within 100 columns)")
     return mc
 
 
@@ -111,11 +113,13 @@ def run(args) -> int:
     if args.json:
         print(identity.dumps(montecarlo_report.as_json(result), indent=1))
     else:
-        print(montecarlo_report.text(result, verbose=args.verbose))
+        from whitenoise_verify.commands.columns import WIDTH
+
+        print(montecarlo_report.text(result, verbose=args.verbose, width=None if args.wide else WIDTH))
     return EXIT_OK if result.ok else EXIT_DIFFERS
 
 
 def run_default(verbose: bool = False) -> int:
     """The campaign as the main command runs it: seed 0, the default runs and workers."""
     return run(argparse.Namespace(seed=0, runs=None, budget=None, workers=None, scheduler=None, json=False,
-                                  verbose=verbose))
+                                  verbose=verbose, wide=False))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from whitenoise_verify.commands import columns
 from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, CampaignResult, Check
 
 _OUTCOME = {
@@ -48,6 +49,19 @@ def _row(c: Check, z_crit: float) -> str:
             f"  {c.z:+8.2f}  {_resolves(c, z_crit):<16} {tested:<14} {outcome(c)}")
 
 
+# Within columns.WIDTH a check takes two lines: where it is, then what was found.
+_NARROW_HEADER = (f"  {'check':<34} {'basis':<7} {'N':>5} {'omega':>8}  exact\n"
+                  f"      estimate +- SE, z, resolves, tested: outcome")
+
+
+def _narrow_row(c: Check, z_crit: float, width: int) -> str:
+    tested = "" if c.tested == c.exact else f", tested {_g(c.tested)}"
+    where = f"  {c.label:<34} {c.basis:<7} {c.N:>5} {_omega(c):>8}  {_g(c.exact)}"
+    found = (f"      {c.estimate:.6g} +- {c.se:.2g}, z = {c.z:+.2f}, {_resolves(c, z_crit)}{tested}: "
+             f"{outcome(c)}")
+    return f"{where}\n{found}"
+
+
 _SECTIONS = (
     ("exact", "The rebuilt closed forms (each must hold)"),
     ("pooled", "Pooled over the frequencies where the value is the same (each must hold)"),
@@ -59,14 +73,17 @@ _SECTIONS = (
 )
 
 
-def text(result: CampaignResult, verbose: bool = False) -> str:
-    """The summary by group (and what stays unresolved); with ``verbose``, every check as a table too."""
+def text(result: CampaignResult, verbose: bool = False, width: int | None = columns.WIDTH) -> str:
+    """The summary by group (and what stays unresolved); with ``verbose``, every check as a table too.
+
+    Within ``width`` columns (None: one line per sentence and per check, however long).
+    """
     lines = [_title(result)]
     if verbose:
-        lines += _tables(result)
+        lines += _tables(result, width)
     lines += _levels(result)
     lines += ["", *summary_lines(result)]
-    return "\n".join(lines)
+    return "\n".join(columns.wrapped(part, width) for line in lines for part in line.split("\n"))
 
 
 def _title(result: CampaignResult) -> str:
@@ -77,12 +94,13 @@ def _title(result: CampaignResult) -> str:
              f"from the exact value that the check would detect.")
 
 
-def _tables(result: CampaignResult) -> list[str]:
+def _tables(result: CampaignResult, width: int | None) -> list[str]:
     lines = []
+    narrow = width is not None and len(_HEADER) > width
     for group, title in _SECTIONS:
         rows = [c for c in result.checks if c.group == group]
-        lines += ["", f"{title}:", _HEADER]
-        lines += [_row(c, result.z_crit) for c in rows]
+        lines += ["", f"{title}:", _NARROW_HEADER if narrow else _HEADER]
+        lines += [_narrow_row(c, result.z_crit, width) if narrow else _row(c, result.z_crit) for c in rows]
     return lines
 
 

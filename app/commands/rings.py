@@ -242,14 +242,9 @@ def _emit(args, result: dict, text: str) -> None:
 
 
 def _figure_paths(out: str):
-    from pathlib import Path
+    from whitenoise_verify.io import FIGURE_SUFFIXES, output_file
 
-    base = Path(out)
-    if base.suffix.lower() in (".png", ".pdf"):
-        base = base.with_suffix("")
-    if not base.parent.is_dir():
-        raise InvalidArgument(f"--plot {out!r}: the directory {str(base.parent)!r} does not exist")
-    return base
+    return output_file(out, "--plot", FIGURE_SUFFIXES)  # its directory made, as latex -o does
 
 
 def _save(figures, base) -> None:

@@ -218,21 +218,21 @@ def figure(measured, title: str, envelope=None):
     width = measured[0].reference.band.width
     shade = dict(width=width, color="0.85", label="white noise: 5-95% of measurements")
     if envelope is None:
-        top.bar(centre, 2 * sd, bottom=1 - sd, **dict(shade, label="white noise: 1 +- SD"))
+        top.bar(centre, 2 * sd, bottom=1 - sd, **dict(shade, label=r"white noise: $1 \pm$ SD"))
     else:
         top.bar(centre, envelope[:, 0, 1] - envelope[:, 0, 0], bottom=envelope[:, 0, 0], **shade)
         bottom.bar(centre, envelope[:, 1, 1] - envelope[:, 1, 0], bottom=envelope[:, 1, 0], **shade)
     top.axhline(1.0, color="k", lw=1)
     top.errorbar(centre, [m.ring.mean for m in measured], yerr=[m.ring.mean_se for m in measured], fmt="o",
-                 ms=4, color="tab:blue", label="measured +- jackknife SE")
+                 ms=4, color="tab:blue", label=r"measured $\pm$ jackknife SE")
     top.set_ylabel("radial mean")
     top.legend(loc="upper right", fontsize=8)
     bottom.plot(centre, [m.reference.anisotropy_db for m in measured], "s-", color="k", ms=4, lw=1,
                 label="white noise, exact")
     bottom.errorbar(centre, [m.ring.anisotropy_db for m in measured], yerr=[m.anisotropy_db_se for m in measured],
-                    fmt="o", ms=4, color="tab:red", label="measured +- jackknife SE")
+                    fmt="o", ms=4, color="tab:red", label=r"measured $\pm$ jackknife SE")
     bottom.set_ylabel("anisotropy (dB)")
-    bottom.set_xlabel("band centre, sqrt(lambda)")
+    bottom.set_xlabel(r"band centre, $\sqrt{\lambda}$")
     bottom.legend(loc="upper right", fontsize=8)
     top.set_title(title, fontsize=10)
     fig.tight_layout()
@@ -240,12 +240,9 @@ def figure(measured, title: str, envelope=None):
 
 
 def _plot(measured, out: str, title: str, envelope=None) -> None:
-    from whitenoise_verify.io import output_directory, save_figure_atomic
+    from whitenoise_verify.io import FIGURE_SUFFIXES, output_file, save_figure_atomic
 
-    target = Path(out)
-    if target.suffix.lower() in (".png", ".pdf"):  # "--plot bands.png" means the stem bands
-        target = target.with_suffix("")
-    output_directory(str(target.parent) if str(target.parent) else ".")
+    target = output_file(out, "--plot", FIGURE_SUFFIXES)  # "--plot bands.png" means the stem bands
     fig = figure(measured, title, envelope)
     for suffix in (".png", ".pdf"):
         print(f"wrote {save_figure_atomic(fig, target.with_name(target.name + suffix))}", file=sys.stderr)

@@ -1,9 +1,14 @@
-"""The symbolic half as text: a summary table of verdicts, the per-claim details, the verdict line."""
+"""The symbolic half as text: a summary table of verdicts, the per-claim details, the verdict lines.
+
+The report ends with the scientific verdict (the document's statements counted by verdict,
+the false ones that matter; ``derivations.summary``) and then the regression line (every
+verdict as recorded, or which differ).  Everything fits ``columns.WIDTH`` columns unless
+``width`` is None (``--wide``).
+"""
 
 from __future__ import annotations
 
-import textwrap
-
+from whitenoise_verify.commands import columns
 from whitenoise_verify.derivations.report import Row
 
 NOWHERE = "—"
@@ -20,53 +25,45 @@ def _mark(row: Row) -> str:
     return f"DIFFERS (recorded: {row.expected_verdict}, {row.expected_condition})"
 
 
-def summary_table(rows: list[Row]) -> str:
-    """One line per claim: id, equation, verdict, where it holds, ok or DIFFERS from the record."""
-    columns = [("id", [r.id for r in rows]), ("eq.", [r.equation for r in rows]),
-               ("verdict", [r.verdict for r in rows]), ("holds for", [holds_for(r) for r in rows])]
-    widths = [max(len(head), *map(len, cells)) for head, cells in columns]
-    head = "  ".join(f"{name:<{w}}" for (name, _), w in zip(columns, widths)) + "  as recorded"
-    lines = [head, "-" * len(head)]
-    for i, row in enumerate(rows):
-        cells = "  ".join(f"{cells[i]:<{w}}" for (_, cells), w in zip(columns, widths))
-        lines.append(f"{cells}  {_mark(row)}")
-    return "\n".join(lines)
+def summary_table(rows: list[Row], width: int | None = columns.WIDTH) -> str:
+    """One line per claim (more where a cell wraps): id, equation, verdict, where it holds, ok or DIFFERS."""
+    header = ["id", "eq.", "verdict", "holds for", "as recorded"]
+    cells = [[r.id, r.equation, r.verdict, holds_for(r), _mark(r)] for r in rows]
+    return "\n".join(columns.table(header, cells, width, wrap=(3, 4)))
 
 
-def _wrap(label: str, text: str) -> str:
-    return textwrap.fill(text, width=100, initial_indent=f"  {label:<11}", subsequent_indent=" " * 13,
-                         break_long_words=False)
-
-
-def details(rows: list[Row]) -> str:
+def details(rows: list[Row], width: int | None = columns.WIDTH) -> str:
     """For each claim: the document's statement, its conditions, the rebuilt statement, the reason."""
     lines = []
     for r in rows:
         lines.append(f"{r.id}  (Eq. {r.equation}, section {r.section}): {r.verdict}")
-        lines.append(_wrap("document", r.statement))
-        if r.conditions:
-            lines.append(_wrap("as said", r.conditions))
-        lines.append(_wrap("rebuilt", r.rebuilt))
-        if r.threshold:
-            lines.append(_wrap("threshold", r.threshold))
-        lines.append(_wrap("holds on", holds_for(r)))
-        lines.append(_wrap("reason", r.reason))
+        fields = [("document", r.statement), ("as said", r.conditions), ("rebuilt", r.rebuilt),
+                  ("threshold", r.threshold), ("holds on", holds_for(r)), ("reason", r.reason)]
+        lines += [columns.wrapped(f"  {label:<11}{value}", width, indent=" " * 11) for label, value in fields if value]
         lines.append("")
     return "\n".join(lines)
 
 
 def verdict_line(rows: list[Row]) -> str:
+    """The regression line: every verdict as recorded, or which differ."""
     bad = [r.id for r in rows if not r.matches]
     line = f"{len(rows) - len(bad)} of {len(rows)} verdicts as recorded"
     return line + (f"; differ: {', '.join(bad)}" if bad else "")
 
 
-def text(rows: list[Row], verbose: bool = False) -> str:
-    """The summary table and the verdict line; with ``verbose`` every claim's details between them."""
-    parts = [summary_table(rows), ""]
+def science_lines(rows: list[Row], width: int | None = columns.WIDTH) -> str:
+    """The scientific verdict: the document's statements counted by verdict, and the false ones that matter."""
+    from whitenoise_verify.derivations.summary import scientific_verdict
+
+    return columns.paragraph(scientific_verdict(rows), width)
+
+
+def text(rows: list[Row], verbose: bool = False, width: int | None = columns.WIDTH) -> str:
+    """The summary table, the details with ``verbose``, the scientific verdict, the regression line."""
+    parts = [summary_table(rows, width), ""]
     if verbose:
-        parts.append(details(rows))
-    parts.append(verdict_line(rows))
+        parts.append(details(rows, width))
+    parts += [science_lines(rows, width), verdict_line(rows)]
     return "\n".join(parts)
 
 

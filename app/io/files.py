@@ -38,6 +38,35 @@ def output_directory(path: str, option: str = "-o") -> Path:
     return directory
 
 
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def output_file(path: str, option: str, drop_suffixes: tuple[str, ...] = ()) -> Path:
+    """A file to write (or, for figures, the stem of several): its directory created and checked writable.
+
+    Every command's file option (``--plot``, ``--junit-xml``) goes through here, as every
+    directory option goes through ``output_directory``, so ``--plot out/x`` makes ``out/``
+    just as ``latex -o out`` does.  A suffix in ``drop_suffixes`` is dropped: ``--plot
+    bands.png`` means the stem ``bands`` (both ``bands.png`` and ``bands.pdf`` are written).
+    """
+    if not str(path):
+        raise OutputError(f"{option} '' is empty: give a file name, e.g. {option} out/result")
+    target = Path(path)
+    if target.suffix.lower() in drop_suffixes:
+        target = target.with_suffix("")
+    if target.is_dir():
+        raise OutputError(f"{option} {str(path)!r} is a directory: give a file name in it, e.g. "
+                          f"{option} {str(target / 'result')!r}")
+    parent = str(target.parent) or "."
+    try:
+        output_directory(parent, option)
+    except OutputError as error:
+        reason = str(error).split(" is not a writable directory ", 1)[-1]
+        raise OutputError(f"{option} {str(path)!r}: its directory {parent!r} cannot be created or written "
+                          f"{reason}") from None
+    return target
+
+
 def _publish(temporary: str, path: Path) -> None:
     """Give the finished temporary file ordinary permissions and rename it into place."""
     umask = os.umask(0)
@@ -75,6 +104,6 @@ def write_atomic(path: Path, data: bytes | str) -> Path:
     return _atomic(path, lambda temporary: Path(temporary).write_bytes(payload), ".part")
 
 
-def save_figure_atomic(figure, path: Path) -> Path:
+def save_figure_atomic(figure, path: Path, dpi: int = 150) -> Path:
     """matplotlib's savefig, atomically (the temporary keeps the suffix savefig reads the format from)."""
-    return _atomic(path, lambda temporary: figure.savefig(temporary, dpi=150, bbox_inches="tight"), path.suffix)
+    return _atomic(path, lambda temporary: figure.savefig(temporary, dpi=dpi, bbox_inches="tight"), path.suffix)

@@ -73,15 +73,16 @@ def _panels(x, xlabel, mean, white_mean, white_sd, aniso_db, white_db, band, tit
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     white_mean, white_sd = np.asarray(white_mean, dtype=float), np.asarray(white_sd, dtype=float)
     top.fill_between(x, white_mean - 2 * white_sd, white_mean + 2 * white_sd, step="mid", color="0.8",
-                     label="white noise: exact E +- 2 sigma (exact)")
-    top.step(x, white_mean, where="mid", color="0.3", lw=1, label="white noise: exact E")
+                     label=r"white noise: exact $\mathbb{E} \pm 2\sigma$ (exact)")
+    top.step(x, white_mean, where="mid", color="0.3", lw=1, label=r"white noise: exact $\mathbb{E}$")
     top.plot(x, mean, "o-", ms=3, lw=0.8, color="tab:blue", label="these point sets")
     top.set_ylabel("radial mean")
     top.set_title(title, fontsize=10)
     top.legend(fontsize=8)
     bottom.fill_between(x, band[0], band[1], step="mid", color="0.8",
-                        label="white noise: central 95.4 % (+-2 sigma) of simulations")
-    bottom.step(x, white_db, where="mid", color="0.3", lw=1, label="white noise: exact E[s^2] / E[mean]^2")
+                        label=r"white noise: central 95.4 % ($\pm 2\sigma$) of simulations")
+    bottom.step(x, white_db, where="mid", color="0.3", lw=1,
+                label=r"white noise: exact $\mathbb{E}[s^2] / \mathbb{E}[\mathrm{mean}]^2$")
     bottom.plot(x, aniso_db, "o-", ms=3, lw=0.8, color="tab:red", label="these point sets")
     bottom.set_ylabel("anisotropy (dB)")
     bottom.set_xlabel(xlabel)
@@ -99,26 +100,26 @@ def torus_rings_figure(rows, band, n_samples: int, runs_k: int, basis: str, layo
     The ring holding k = 0 (psa's ring 0, where P(0) = N) is written in a box instead of
     drawn: on the same axis it would flatten every other ring.
     """
-    title = (f"K = {runs_k} sets of N = {n_samples}, {basis} basis, "
+    title = (f"$K = {runs_k}$ sets of $N = {n_samples}$, {basis} basis, "
              f"{'psa' if layout.name == 'psa' else 'width ' + str(layout.width)} rings")
     dc_ring = rows[0] if layout.include_dc and layout.start == 0 else None
     if dc_ring is not None:
         rows, band = rows[1:], band[:, 1:]
     x = np.array([(r.r_low + r.r_high) / 2 for r in rows])
     fig, top, bottom = _panels(
-        x, "ring centre |k| (integer wavenumbers)", _none_to_nan(r.radial_mean for r in rows),
+        x, "ring centre $|k|$ (integer wavenumbers)", _none_to_nan(r.radial_mean for r in rows),
         _none_to_nan(r.white_radial_mean for r in rows), _none_to_nan(r.white_radial_mean_sd for r in rows),
         _none_to_nan(r.anisotropy_db for r in rows), _none_to_nan(r.white_anisotropy_db for r in rows), band, title)
     if dc_ring is not None:
         shown = lambda v, f: "none" if v is None else format(v, f)  # noqa: E731
-        top.text(0.99, 0.03, f"ring {dc_ring.r_low:g} <= |k| < {dc_ring.r_high:g} (holds k = 0, P(0) = N):\n"
+        top.text(0.99, 0.03, f"ring ${dc_ring.r_low:g} \\leq |k| < {dc_ring.r_high:g}$ (holds $k = 0$, $P(0) = N$):\n"
                  f"radial mean {shown(dc_ring.radial_mean, '.4g')} (white {shown(dc_ring.white_radial_mean, '.4g')}), "
                  f"anisotropy {shown(dc_ring.anisotropy_db, '.2f')} dB "
                  f"(white {shown(dc_ring.white_anisotropy_db, '.2f')})",
                  transform=top.transAxes, ha="right", fontsize=8, bbox=dict(fc="white", ec="0.6"))
     scale = 2 / np.sqrt(n_samples)
     secondary = top.secondary_xaxis("top", functions=(lambda k: k * scale, lambda f: f / scale))
-    secondary.set_xlabel("psa's frequency |k| * 2/sqrt(N)")
+    secondary.set_xlabel(r"psa's frequency $|k| \cdot 2/\sqrt{N}$")
     fig.tight_layout()
     return fig
 
@@ -137,12 +138,12 @@ def periodogram_image(grid: np.ndarray, n_samples: int, runs_k: int, basis: str,
     image = ax.imshow(np.clip(grid, floor, top).T, origin="lower", cmap="magma", norm=LogNorm(vmin=floor, vmax=top),
                       extent=(low - 0.5, high + 0.5, low - 0.5, high + 0.5), interpolation="nearest")
     ax.plot([0], [0], marker="o", mfc="none", mec="cyan", ms=9, mew=1.5,
-            label=f"k = 0: P = N = {n_samples} (off the colour scale)")
-    ax.set_xlabel("k_x")
-    ax.set_ylabel("k_y")
-    ax.set_title(f"K-averaged periodogram, K = {runs_k}, N = {n_samples}, {basis} basis", fontsize=10)
+            label=f"$k = 0$: $P = N = {n_samples}$ (off the colour scale)")
+    ax.set_xlabel("$k_x$")
+    ax.set_ylabel("$k_y$")
+    ax.set_title(f"$K$-averaged periodogram, $K = {runs_k}$, $N = {n_samples}$, {basis} basis", fontsize=10)
     ax.legend(loc="upper right", fontsize=8)
-    fig.colorbar(image, ax=ax, label="P(k) (log scale)")
+    fig.colorbar(image, ax=ax, label="$P(k)$ (log scale)")
     fig.tight_layout()
     return fig
 
@@ -152,8 +153,8 @@ def sphere_rings_figure(rows, n_samples: int, runs_k: int, band_sets: int = 64, 
     band = white_sphere_band(n_samples, runs_k, lmax, band_sets, seed)
     x = np.array([r.l for r in rows], dtype=float)
     fig, top, bottom = _panels(
-        x, "degree l", [r.radial_mean for r in rows], [r.white_radial_mean for r in rows],
+        x, "degree $l$", [r.radial_mean for r in rows], [r.white_radial_mean for r in rows],
         [r.white_radial_mean_sd for r in rows], _none_to_nan(r.anisotropy_db for r in rows),
-        [r.white_anisotropy_db for r in rows], band, f"K = {runs_k} sets of N = {n_samples} on the sphere, per degree")
+        [r.white_anisotropy_db for r in rows], band, f"$K = {runs_k}$ sets of $N = {n_samples}$ on the sphere, per degree")
     fig.tight_layout()
     return fig
