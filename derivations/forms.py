@@ -46,6 +46,12 @@ def top_terms(expr: sp.Expr) -> tuple[sp.Expr, ...]:
     return sp.Add.make_args(expr)
 
 
+def expanded_terms(expr: sp.Expr) -> int:
+    """How many terms SymPy's expansion of expr has (unevaluated sums inside it flattened first)."""
+    flat = sp.Add(*(sp.expand(t) for t in top_terms(sp.sympify(expr))))
+    return len(top_terms(sp.expand(flat)))
+
+
 def size(expr: sp.Expr) -> int:
     """Terms as printed, inner sums included: a(b + c) + d counts 3, its expansion ab + ac + d too."""
     if expr.is_Add:

@@ -35,10 +35,11 @@ _MARKS = {"complex": "c", "real": "r", "general real": "f", "general complex": "
 class DocumentPrinter(LatexPrinter):
     """sympy's LaTeX printer, with the document's notation for its placeholders, in plain LaTeX."""
 
-    expectation, variance, sinc_name = r"\mathbb{E}", r"\operatorname{Var}", r"\operatorname{sinc}"
+    expectation, variance = r"\mathbb{E}", r"\operatorname{Var}"
 
     def basis(self, name) -> str:
-        return r"^{\mathrm{" + _MARKS.get(str(name), str(name)[0]) + "}}"
+        """^c, ^r; ^t on the torus, ^g for any orthonormal basis (the marks ``check --latex`` reads back)."""
+        return r"^{\mathrm{" + str(name)[0] + "}}"
 
     def _frequency(self, name) -> str:
         return r"(\omega_1, \omega_2)" if str(name).startswith("torus") else r"(\omega)"
@@ -53,7 +54,7 @@ class DocumentPrinter(LatexPrinter):
         elif head in (E_P, E_P2, Var_P):
             power = "^2" if head == E_P2 else ""
             what = rf"P{power}{self._frequency(expr.args[0])}"
-            out = (rf"{self.variance} {what}" if head == Var_P else rf"{self.expectation}\left[{what}\right]") \
+            out = (rf"{self.variance}{what}" if head == Var_P else rf"{self.expectation}\left[{what}\right]") \
                 + self.basis(expr.args[0])
         elif head == A_r:
             out = rf"A_r{self.basis(expr.args[0])}(K={args[1]})"
@@ -70,7 +71,7 @@ _S = re.compile(r"s_\{(\d+)\}(?:\^\{\((\d)\)\})?$")
 class SnippetPrinter(DocumentPrinter):
     """The printer of the snippets: the same notation through whitenoise-verify.sty's macros."""
 
-    expectation, variance, sinc_name = r"\E", r"\Var", r"\sinc"
+    expectation, variance = r"\E", r"\Var "
 
     def basis(self, name) -> str:
         return r"\wvbasis{" + _MARKS.get(str(name), str(name)[0]) + "}"
@@ -200,6 +201,9 @@ def form_pieces(item, first: bool = True, width: int = WIDTH) -> list[str]:
         sign = "- " if negative else ("" if first else "+ ")
         prefix = "" if factor == 1 else _factor_latex(factor) + " "
         if isinstance(inner, forms.Terms):
+            whole = f"{sign}{prefix}\\left({form_latex(inner)}\\right)"
+            if visible(whole) <= width:
+                return [whole]
             return [f"{sign}{prefix}\\Bigl(", *form_pieces(inner, True, width), r"\Bigr)"]
         return [f"{sign}{prefix}{form_latex(inner)}"]
     if isinstance(item, (forms.Ratio, forms.Power, forms.Product)):

@@ -8,14 +8,12 @@ in ``forms_cache`` beside the claims' forms.
 
 from __future__ import annotations
 
-import multiprocessing
-
 from whitenoise_verify.derivations import forms_cache, latex_notation, summary
 from whitenoise_verify.derivations.claims import claims
 from whitenoise_verify.derivations.latex import (TAGS, annotated_snippet, formula_snippet, rebuilt_form,
     snippet_name)
 from whitenoise_verify.derivations.prose import latex_prose
-from whitenoise_verify.derivations.report import Row, rows
+from whitenoise_verify.derivations.report import Row, in_workers, rows
 
 _SECTIONS = {"1": "Using the 1D complex Fourier basis", "2": "Using the 1D real Fourier basis",
              "2.1": "Multiple experimental runs", "abstract": "The abstract's comparisons",
@@ -34,29 +32,37 @@ def _written_one(index: int):
     return claim.id, rebuilt_form(claim)
 
 
-def written_forms(workers: int | None = None) -> dict:
-    """Every claim's rebuilt statement as (lhs, printed rhs): from the cache of this derivation, else derived."""
-    from whitenoise_verify.derivations.report import _quiet_worker, _workers
+def written_forms(workers: int | None = None, tick=None) -> dict:
+    """Every claim's rebuilt statement as (lhs, printed rhs): from the cache of this derivation, else derived.
 
+    ``tick()`` is called once per claim (at once for cached ones).
+    """
     cached = forms_cache.load("written")
     if cached is not None and set(cached) == {c.id for c in claims()}:
+        for _ in cached:
+            (tick or (lambda: None))()
         return cached
-    workers = _workers() if workers is None else workers
-    indices = range(len(claims()))
-    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
-        found = dict(map(_written_one, indices))
-    else:
-        pool = multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_worker)
-        try:
-            found = dict(pool.map(_written_one, indices, chunksize=1))
-            pool.close()
-        except BaseException:
-            pool.terminate()
-            raise
-        finally:
-            pool.join()
+    found = dict(in_workers(_written_one, range(len(claims())), workers, tick))
     forms_cache.store(found, "written")
     return found
+
+
+def term_count_table(written: dict | None = None) -> str:
+    """For every claim, the rebuilt right side's terms: SymPy's expansion, and the printed form's.
+
+    A Markdown table (docs/latex.md shows it; a test keeps the two equal): the expanded sum's
+    terms, the printed form's terms at the top level, and all its terms with those inside
+    brackets (``forms.form_size``).
+    """
+    from whitenoise_verify.derivations import forms
+
+    written = written_forms() if written is None else written
+    lines = ["| claim | expanded | printed, top level | printed, all terms |", "|---|---|---|---|"]
+    for claim in claims():
+        rhs = written[claim.id][1]
+        expanded = forms.expanded_terms(claim.rebuilt().rhs)
+        lines.append(f"| `{claim.id}` | {expanded} | {len(forms.form_terms(rhs))} | {forms.form_size(rhs)} |")
+    return "\n".join(lines) + "\n"
 
 
 def _breakable(identifier: str) -> str:
@@ -95,6 +101,14 @@ def _labels(group: list[Row]) -> str:
     return ", ".join(_label(r) for r in group)
 
 
+def _itemized(title: str, groups: list, shown) -> list[str]:
+    """A paragraph with one item per group: its key (as ``shown`` prints it) and the claims in it."""
+    if not groups:
+        return []
+    items = [rf"\item {shown(key)}: {_labels(group)}" for key, group in groups]
+    return [rf"\paragraph{{{title}}}", r"\begin{itemize}", *items, r"\end{itemize}"]
+
+
 def summary_section(table: list[Row]) -> str:
     """The verdicts counted, the false statements, and the sets and limits the document does not name."""
     mine = summary.document_rows(table)
@@ -107,18 +121,9 @@ def summary_section(table: list[Row]) -> str:
     out += [rf"{counted[v]} & {v} & {_MEANING[v]} \\" for v in summary.ORDER if counted.get(v)]
     out.append(r"\end{tabular}\end{center}")
     out.append(r"\paragraph{False as written.} " + latex_prose(summary.false_line(table)))
-    groups = summary.unstated_sets(table)
-    if groups:
-        out.append(r"\paragraph{Exact, but only on a set the document does not name.}")
-        out.append(r"\begin{itemize}")
-        out += [rf"\item ${key}$: {_labels(group)}" for key, group in groups]
-        out.append(r"\end{itemize}")
-    groups = summary.asymptotic_limits(table)
-    if groups:
-        out.append(r"\paragraph{Only asymptotic: nowhere exact.}")
-        out.append(r"\begin{itemize}")
-        out += [rf"\item {latex_prose(key)}: {_labels(group)}" for key, group in groups]
-        out.append(r"\end{itemize}")
+    out += _itemized("Exact, but only on a set the document does not name.", summary.unstated_sets(table),
+                     lambda key: f"${key}$")
+    out += _itemized("Only asymptotic: nowhere exact.", summary.asymptotic_limits(table), latex_prose)
     for r in summary.rounded(table):
         out.append(r"\paragraph{Rounded.} " + f"{_label(r)}: {latex_prose(r.reason)}.")
     return "\n".join(out) + "\n"
@@ -178,14 +183,17 @@ def _package_version() -> str:
         return "0"
 
 
-def document(tags: str = "document") -> tuple[str, dict[str, str]]:
-    """derivation.tex, and the other files keyed by name (snippets, verdicts.tex, whitenoise-verify.sty)."""
+def document(tags: str = "document", tick=None) -> tuple[str, dict[str, str]]:
+    """derivation.tex, and the other files keyed by name (snippets, verdicts.tex, whitenoise-verify.sty).
+
+    ``tick()`` is called twice per claim: as its verdict and as its printed form is done.
+    """
     if tags not in TAGS:
         from whitenoise_verify.derivations.errors import InvalidArgument
 
         raise InvalidArgument(f"tags={tags!r} is not allowed; allowed: {', '.join(map(repr, TAGS))}")
-    table = rows()
-    written = written_forms()
+    table = rows(tick=tick)
+    written = written_forms(tick=tick)
     by_id = {c.id: c for c in claims()}
     table_tex = verdict_table(table)
     body = [_PREAMBLE % {"macros": latex_notation.definitions().rstrip()}, _provenance(), summary_section(table),

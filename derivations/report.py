@@ -147,26 +147,47 @@ def _workers() -> int:
     return min(2, os.cpu_count() or 1)
 
 
-def rows(workers: int | None = None) -> list[Row]:
-    """Every claim's row, in document order; ``workers`` processes (default: 2 where there are 2 cores)."""
+def rows(workers: int | None = None, tick=None) -> list[Row]:
+    """Every claim's row, in document order; ``workers`` processes (default: 2 where there are 2 cores).
+
+    ``tick()`` is called as each row is done (a progress bar's update).
+    """
     expected = expected_verdicts()
     forms = derived_forms()
     _SHARED.update(expected=expected, forms=forms)
-    workers = _workers() if workers is None else workers
     order = sorted(range(len(claims())), key=lambda i: claims()[i].equation != "2D")  # slowest first
-    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
-        done = {i: _row_at(i) for i in order}
-    else:
-        pool = multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_worker)
-        try:
-            done = dict(zip(order, pool.map(_row_at, order, chunksize=1)))
-            pool.close()  # workers finish and exit on their own: no signal, nothing printed
-        except BaseException:
-            pool.terminate()
-            raise
-        finally:
-            pool.join()
+    done = dict(zip(order, in_workers(_row_at, order, workers, tick)))
     return [done[i] for i in range(len(claims()))]
+
+
+def in_workers(function, items, workers: int | None = None, tick=None) -> list:
+    """[function(item) for item in items], in forked worker processes where there are two cores.
+
+    ``function`` must be a module-level function (it reaches the workers by fork, with
+    whatever the parent computed before: the claims, their forms); ``tick()`` is called
+    as each result comes in.
+    """
+    tick = tick or (lambda: None)
+    workers = _workers() if workers is None else workers
+    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        done = []
+        for item in items:
+            done.append(function(item))
+            tick()
+        return done
+    pool = multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_worker)
+    try:
+        done = []
+        for result in pool.imap(function, items, chunksize=1):  # in order, as they come
+            done.append(result)
+            tick()
+        pool.close()  # workers finish and exit on their own: no signal, nothing printed
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+    return done
 
 
 def _quiet_worker() -> None:

@@ -214,7 +214,7 @@ def test_good_sample_and_frequency_types_are_accepted():
 # --- failing environments: exit 3, one line, nothing half-written -------------------------------------------
 
 def _small_document(size: int = 1000):
-    return lambda tags="document": ("x" * size, {"eq01.tex": "y"})
+    return lambda tags="document", tick=None: ("x" * size, {"eq01.tex": "y"})
 
 
 def _disk_full(self, data):
@@ -241,7 +241,7 @@ class _FigureOnAFullDisk:
 def test_full_disk_under_plot_is_exit_3(workdir, monkeypatch, capsys):
     from whitenoise_verify.numeric.plots import figures
 
-    monkeypatch.setattr(figures, "figures", lambda seed: [("radial-mean-anisotropy", _FigureOnAFullDisk())])
+    monkeypatch.setattr(figures, "figures", lambda **kwargs: [("radial-mean-anisotropy", _FigureOnAFullDisk())])
     assert main(["plot", "-o", "out"]) == ENVIRONMENT
     assert "out/radial-mean-anisotropy.png: No space left on device" in _one_error_line(capsys.readouterr().err)
     assert list((workdir[0] / "out").iterdir()) == []
@@ -260,14 +260,14 @@ def tiny_tmpfs(tmp_path):
 
 
 def test_really_full_disk_is_exit_3_and_leaves_no_hidden_file(tiny_tmpfs, monkeypatch, capsys):
-    monkeypatch.setattr(latex, "document", _small_document(200_000))
+    monkeypatch.setattr(latex_document, "document", _small_document(200_000))
     assert main(["latex", "-o", str(tiny_tmpfs / "out")]) == ENVIRONMENT
     assert "derivation.tex: No space left on device" in _one_error_line(capsys.readouterr().err)
     assert list((tiny_tmpfs / "out").iterdir()) == []
 
 
 def test_out_of_memory_is_exit_3(monkeypatch, capsys):
-    monkeypatch.setattr(report, "rows", lambda: np.empty((2**30, 2**20)))  # 8 PiB: malloc refuses
+    monkeypatch.setattr(report, "rows", lambda **kwargs: np.empty((2**30, 2**20)))  # 8 PiB: malloc refuses
     assert main(["symbolic"]) == ENVIRONMENT
     assert "error: out of memory" in _one_error_line(capsys.readouterr().err)
 
@@ -281,7 +281,7 @@ def test_missing_optional_package_is_exit_3(workdir, monkeypatch, capsys):
 
 
 def test_a_bug_is_exit_4_with_its_traceback_never_1(monkeypatch, capsys):
-    monkeypatch.setattr(report, "rows", lambda: 1 / 0)
+    monkeypatch.setattr(report, "rows", lambda **kwargs: 1 / 0)
     assert main(["symbolic"]) == INTERNAL
     err = capsys.readouterr().err
     assert "Traceback" in err and "ZeroDivisionError" in err

@@ -19,7 +19,7 @@ def computed_rows():
 @pytest.fixture
 def rows_once(computed_rows, monkeypatch):
     """The checked rows computed once for the module (each computation takes seconds)."""
-    monkeypatch.setattr(report, "rows", lambda: list(computed_rows))
+    monkeypatch.setattr(report, "rows", lambda **kwargs: list(computed_rows))
     return computed_rows
 
 
@@ -42,7 +42,8 @@ def test_symbolic_prints_the_summary_table_and_the_verdict_line(capsys, rows_onc
     eq5 = next(line for line in lines if line.startswith("eq5 "))
     assert eq5.split()[1:] == ["5", "exact", "under", "condition", "omega", "!=", "0", "ok"]
     assert lines[-1] == f"{len(derivations.claims())} of {len(derivations.claims())} verdicts as recorded"
-    assert len(lines) == len(derivations.claims()) + 4  # header, rule, one line per claim, blank, verdict
+    assert lines[-3].startswith("1 false statement that matters") or lines[-4].startswith("1 false statement")
+    assert max(len(line) for line in lines) <= 100  # the table's long cells wrap (--wide: one line each)
     assert not any(line.strip().startswith("rebuilt") for line in lines)
 
 
@@ -66,10 +67,11 @@ def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys, computed_rows):
 
     tampered = [dataclasses.replace(r, expected_verdict="exact", expected_condition="every real omega")
                 if r.id == "eq12" else r for r in computed_rows]
-    monkeypatch.setattr(report, "rows", lambda: tampered)
+    monkeypatch.setattr(report, "rows", lambda **kwargs: tampered)
     assert main(["symbolic"]) == 1
     out = capsys.readouterr().out
-    assert "DIFFERS (recorded: exact, every real omega)" in out and "differ: eq12" in out
+    flowing = " ".join(out.split())  # the record column wraps within 100 columns
+    assert "DIFFERS (recorded: exact, every real omega)" in flowing and "differ: eq12" in out
 
 
 def test_the_record_is_what_a_row_is_compared_with(monkeypatch):
@@ -95,6 +97,9 @@ def test_no_subcommand_prints_the_short_report_and_a_two_line_verdict(capsys, ro
     assert lines[0].split()[:3] == ["id", "eq.", "verdict"]
     n = len(derivations.claims())
     assert lines[-2] == f"symbolic:    {n} of {n} verdicts as recorded"
+    science = " ".join(" ".join(lines[-7:-2]).split())  # the scientific verdict, then the regression lines
+    assert "The document's 37 statements: 10 exact, 16 exact under condition" in science
+    assert "1 false statement that matters: Eq. 13" in science
     assert lines[-1].startswith("Monte Carlo: ") and f"checks as expected (seed 0, --runs {minimum})" in lines[-1]
     assert "NOT as expected" not in lines[-1]
     assert not any(line.strip().startswith("rebuilt") for line in lines)  # details only with --verbose
@@ -109,9 +114,9 @@ def test_main_command_fails_with_exit_1_when_a_monte_carlo_check_differs(monkeyp
     checks.append(SimpleNamespace(ok=False, label="Var P = 1 (control)", basis="complex", N=4))
     result = SimpleNamespace(checks=checks, ok=False, seed=0, base_runs=20000)
     monkeypatch.setattr(montecarlo_command, "campaign", lambda seed, runs, workers, scheduler=None: result)
-    monkeypatch.setattr(cli, "_montecarlo_text", lambda result, verbose: "(report)")
+    monkeypatch.setattr(cli, "_montecarlo_text", lambda result, verbose, width=None: "(report)")
     assert main([]) == 1
-    assert capsys.readouterr().out.strip().splitlines()[-1] == (
+    assert " ".join(capsys.readouterr().out.split()).endswith(  # the line wraps within 100 columns
         "Monte Carlo: 9 of 10 checks as expected (seed 0, --runs 20000); "
         "NOT as expected: Var P = 1 (control) (complex, N = 4)")
 

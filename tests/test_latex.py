@@ -167,8 +167,9 @@ def test_every_snippet_compiles_in_a_minimal_article_with_the_style_file(tmp_pat
     assert len(formulas) == len(claims())
     paper = tmp_path / "paper.tex"
     paper.write_text("\\documentclass{article}\n\\usepackage{whitenoise-verify}\n\\begin{document}\n"
-                     "As (\\ref{wv:eq19}) shows, \\wvnotation.\n"
-                     + "".join(f"\\input{{{name}}}\n" for name in formulas) + "\\end{document}\n")
+                     "The real basis' variance is not 2 but, exactly,\n"
+                     + "".join(f"\\input{{{name}}}\n" for name in formulas)
+                     + "\\wvnotation; (\\ref{wv:eq19}) tends to 2 only as $N \\to \\infty$.\n\\end{document}\n")
     log = _pdflatex(tmp_path, "paper.tex")
     _pdflatex(tmp_path, "paper.tex")  # the second run resolves \ref
     assert "Overfull \\hbox" not in log, re.findall(r"Overfull \\hbox.*", log)[:5]
@@ -186,7 +187,7 @@ def short_document(monkeypatch):
     from whitenoise_verify.derivations import latex_document
 
     monkeypatch.setattr(latex_document, "document",
-                        lambda tags="document": ("\\documentclass{article}", {"eq01.tex": "x"}))
+                        lambda tags="document", tick=None: ("\\documentclass{article}", {"eq01.tex": "x"}))
 
 
 def test_pdf_request_without_tex_is_exit_3_and_removes_an_older_pdf(tmp_path, monkeypatch, capsys, short_document):

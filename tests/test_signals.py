@@ -18,7 +18,7 @@ import pytest
 PRELUDE = """
 import os, sys, time
 from whitenoise_verify.derivations import latex_document
-latex_document.document = lambda tags="document": ("\\\\documentclass{article}\\\\begin{document}x\\\\end{document}\\n",
+latex_document.document = lambda tags="document", tick=None: ("\\\\documentclass{article}\\\\begin{document}x\\\\end{document}\\n",
                                       {"eq01.tex": "y\\n"})
 """
 SLOW_RENAME = """

@@ -42,12 +42,21 @@ def _width(wide: bool) -> int | None:
     return None if wide else WIDTH
 
 
-def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, wide: bool = False) -> int:
+def checked_rows(desc: str = "symbolic") -> list:
+    """report.rows() with a progress bar on stderr (shown on a terminal, after the first second)."""
+    from tqdm import tqdm
+
+    from whitenoise_verify.derivations import claims
     from whitenoise_verify.derivations.report import rows
 
+    with tqdm(total=len(claims()), desc=desc, unit="claim", file=sys.stderr, delay=1.0, disable=None) as bar:
+        return rows(tick=bar.update)
+
+
+def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, wide: bool = False) -> int:
     from whitenoise_verify.commands import symbolic_report
 
-    table = rows()
+    table = checked_rows()
     if as_json:
         print(identity.dumps([r.as_json() for r in table], indent=2))
     elif markdown:
@@ -58,12 +67,16 @@ def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, w
 
 
 def run_latex(directory: str, pdf: bool, tags: str = "document") -> int:
+    from tqdm import tqdm
+
+    from whitenoise_verify.derivations import claims
     from whitenoise_verify.derivations.latex_document import document
 
     from whitenoise_verify.commands.outputs import build_pdf, output_directory, write_atomic
 
     out = output_directory(directory)
-    text, files = document(tags)
+    with tqdm(total=2 * len(claims()), desc="latex", unit="step", file=sys.stderr, delay=1.0, disable=None) as bar:
+        text, files = document(tags, tick=bar.update)
     tex = write_atomic(out / "derivation.tex", text)
     for name, body in files.items():
         write_atomic(out / name, body)

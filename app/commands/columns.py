@@ -22,8 +22,9 @@ def wrapped(line: str, width: int | None = WIDTH, indent: str = "    ") -> str:
         return line
     lead = line[: len(line) - len(line.lstrip())]
     kept = line.strip().replace(" = ", _KEPT)  # "N = 1024" stays on one line
+    # a word longer than a line (a long monomial of an expression) is cut: the line must fit
     filled = textwrap.fill(kept, width=width, initial_indent=lead, subsequent_indent=lead + indent,
-                           break_long_words=False, break_on_hyphens=False)
+                           break_long_words=True, break_on_hyphens=False)
     return filled.replace(_KEPT, " = ")
 
 

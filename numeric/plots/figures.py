@@ -89,8 +89,8 @@ def spectrum_figure(seed: int = 0, n_samples: int | None = None, runs_k: int = R
         ax_mean.legend(fontsize=7, loc="upper right")
         ax_aniso.legend(fontsize=7, loc="lower right")
     fig.suptitle("White noise: radial mean and anisotropy, Monte Carlo on the exact curves", fontsize=12)
-    shown = " and ".join(f"{k}" for k in run_counts(runs_k))
-    fig.text(0.5, 0.005, f"$N = {n}$ samples, $K = {shown}$ averaged periodograms, {SPECTRUM['repetitions']} "
+    shown = " and ".join(f"$K = {k}$" for k in run_counts(runs_k))
+    fig.text(0.5, 0.005, f"$N = {n}$ samples, {shown} averaged periodograms, {SPECTRUM['repetitions']} "
                          f"repetitions per point, seed {seed}; frequencies in steps of {SPECTRUM['step']}",
              ha="center", fontsize=8)
     return fig
