@@ -155,7 +155,8 @@ samples and the prefactors $1/N$ and $1/N^2$ kept.
 def _place(row: Row) -> str:
     """Where in the document a claim sits: Eq.~7, Eq.~(16), Sec.~2.1, the abstract, 2D."""
     if row.section in ("1", "2"):
-        return f"Eq.~{row.equation}"
+        words = row.equation.strip("()").split()  # "7", "16" or "after 7"
+        return " ".join(words[:-1] + [f"Eq.~{words[-1]}"])
     return {"2.1": "Sec.~2.1", "abstract": "the abstract", "beyond": latex_prose(row.equation)}[row.section]
 
 
