@@ -5,9 +5,9 @@ writes the terms the document has (those free of sinc, which survive as omega ->
 and then the residual collected by powers of N, each coefficient as short as it goes.
 ``written`` builds that form:
 
-* the residual is tried collected by powers of N, with its common factor taken out,
-  with its factor in N alone taken out, and collected by the sinc monomials; the
-  shortest wins (``size``: terms as printed, inner sums included);
+* the residual is collected by powers of N, with the common factor of its coefficients
+  or its factor in N alone taken out first where that is shorter (``form_size``: terms
+  as printed, inner sums included);
 * each coefficient is the shortest of a few equivalent normal forms: expanded,
   factored, and reduced modulo the polynomial relations between the
   s_k = sinc(k pi omega) of one frequency under several monomial orders;
@@ -15,8 +15,9 @@ and then the residual collected by powers of N, each coefficient as short as it 
   formulas (``sympy.expand_trig``) give sin(k a) in sin and cos of a base angle, and a
   Groebner basis eliminates the angle, its sine and cosine; each relation is then
   proved an identity by ``identities.vanishes_off_zero``;
-* the printed form is an unevaluated sum in that order; ``proved_equal`` proves it
-  equal to the expanded one with the same decision procedure.
+* the printed form is a small tree (``Terms``, ``Scaled``, ``Ratio``, ...) that keeps
+  the order and the brackets through printing; ``value`` is its SymPy value, and
+  ``proved_equal`` proves it equal to the expanded form with the same decision procedure.
 
 >>> from whitenoise_verify.derivations import N, power_variance
 >>> form = written(power_variance("real"))
@@ -35,7 +36,6 @@ import sympy as sp
 
 from whitenoise_verify.derivations import identities
 from whitenoise_verify.derivations.model import N, omega
-
 
 
 # --- counting ----------------------------------------------------------------------

@@ -6,7 +6,7 @@ inline formula.  What the verdicts, the sets and the claims' conditions say is
 written for the terminal; this is how the PDF and the snippets show it.
 
 >>> latex_prose("fails at omega = 3/10, N = 4: left side 2.6823")
-'fails at $\\\\omega = 3/10, N = 4$: left side $2.6823$'
+'fails at $\\\\omega = 3/10, N = 4$: left side 2.6823'
 >>> latex_prose("S_m ~ 3 and R_m = 1")
 '$S_m \\\\sim 3$ and $R_m = 1$'
 """

@@ -66,6 +66,13 @@ def test_the_symbolic_report_ends_with_the_science_then_the_regression_line(rows
     assert "1 false statement that matters: Eq. 13" in science
 
 
+def test_the_docs_show_the_scientific_verdict_as_it_is_printed(rows):
+    from pathlib import Path
+
+    docs = (Path(__file__).resolve().parent.parent / "docs" / "latex.md").read_text()
+    assert symbolic_report.science_lines(rows) in docs
+
+
 def test_every_report_line_fits_100_columns_and_wide_gives_one_line_per_claim(rows):
     for verbose in (False, True):
         text = symbolic_report.text(rows, verbose=verbose)
