@@ -236,10 +236,10 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", dest="directory", default="out", help="output directory, created if needed (default ./out)")
     plot.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                       help="seed of the Monte Carlo points (default 0)")
-    plot.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _plot_samples), default=None,
+    plot.add_argument("--N", dest="n_samples", metavar="N", type=_argument("N", int, "an integer", _plot_samples), default=None,
                       help=f"samples per point set of the spectrum, sphere and torus figures, 2 to {PLOT_N_MAX} "
                            "(default: 64, and 16 on the sphere)")
-    plot.add_argument("--K", dest="runs_k", type=_argument("K", int, "an integer", _plot_runs), default=10,
+    plot.add_argument("--K", dest="runs_k", metavar="K", type=_argument("K", int, "an integer", _plot_runs), default=10,
                       help=f"averaged periodograms, 1 to {PLOT_K_MAX} (default 10, the document's)")
     plot.add_argument("--dpi", type=_argument("dpi", int, "an integer", _plot_dpi), default=150,
                       help=f"resolution of PNG files, {PLOT_DPI_RANGE[0]} to {PLOT_DPI_RANGE[1]} (default 150)")
