@@ -21,7 +21,11 @@ from whitenoise_verify.commands.cli import main
 
 
 def psa_direct(point_sets: np.ndarray) -> dict:
-    """psa's default ring analysis by a direct sum: per ring (vectors, radial mean, anisotropy dB)."""
+    """psa's default ring analysis by a direct sum: per ring (vectors, radial mean, anisotropy dB).
+
+    The coordinates are first read into floats, as psa reads them (and ``--psa`` does).
+    """
+    point_sets = point_sets.astype(np.float32).astype(np.float64)
     sets, n, _ = point_sets.shape
     ftsize = int(5 * math.sqrt(n))
     nbins = int(0.5 * ftsize)
@@ -100,15 +104,17 @@ def test_psa_rings_match_a_direct_sum(tmp_path, capsys, n, width):
 
 @pytest.mark.parametrize("n", [1, 2, 3, 16, 256, 500, 1000, 1024, 4096, 10000])
 def test_psa_ring_sizes_are_psas(n):
-    """Vector counts per ring, exact integer edges against psa's floating-point binning."""
+    """Vector counts per ring against psa's single-precision binning (every N to 10^5: ``test_psa``)."""
     layout = psa_layout(n)
-    ftsize = int(5 * math.sqrt(n))
+    ftsize = int(np.float32(10) / (np.float32(2) / np.sqrt(np.float32(n))))
     k = np.arange(-ftsize, ftsize)
-    radius = np.hypot(*np.meshgrid(k, k, indexing="ij"))
-    dx = ftsize / int(0.5 * ftsize)
-    expected = [int(((i * dx <= radius) & (radius < (i + 1) * dx)).sum()) for i in range(layout.count)]
+    kx, ky = np.meshgrid(k, k, indexing="ij")
+    radius = np.sqrt((kx**2 + ky**2).astype(np.float32))
+    dx = np.float32(ftsize) / np.float32(int(np.float32(ftsize) * np.float32(0.5)))
+    index = (radius / dx).astype(np.int64)
+    expected = np.bincount(index[index < layout.count], minlength=layout.count).tolist()
     kx, ky = np.meshgrid(np.arange(-ftsize, ftsize + 1), np.arange(-ftsize, ftsize + 1), indexing="ij")
-    index = layout.ring_index(kx**2 + ky**2)
+    index = layout.ring_of(kx, ky)
     assert np.bincount(index[index >= 0], minlength=layout.count).tolist() == expected
 
 
@@ -239,7 +245,7 @@ BAD = [  # (argv with {f} = two good files, {d} = tmp dir), exit code, message f
     ("sphere-rings {d}/off.xyz --lmax 0", 2, "lmax=0 must be an integer >= 1", None),
     ("sphere-rings {d}/off.xyz --lmax 65", 2, "lmax=65 must be an integer >= 1 and <= 64", None),
     ("sphere-rings {f}", 2, "is not a point 'x y z'", None),
-    ("torus-rings {d}/big.npy --psa", 2, "psa's rings reach |k| = int(5 sqrt N) at N = 300000", None),
+    ("torus-rings {d}/big.npy --psa", 2, "psa's rings reach |k| = ftsize = 2738 at N = 300000", None),
     ("torus-rings {f} --N 64", 2, "--N describes generated sets and need --generate DIR", None),
     ("sphere-rings {f} --K 2 --seed 1", 2, "--K, --seed describe generated sets", None),
 ]

@@ -48,6 +48,7 @@ def _common(p: argparse.ArgumentParser, what: str, default_n: int) -> None:
     output.add_argument("--csv", action="store_true", help="print the table as CSV")
     p.add_argument("--plot", metavar="OUT",
                    help="also draw OUT.png and OUT.pdf (and the periodogram image on the torus)")
+    p.add_argument("--log", action="store_true", help="with --plot: the radial mean on a logarithmic axis")
     p.add_argument("--band-sets", type=_parsed("band-sets", _count, _at_least("band-sets", 10, 10000)), default=64,
                    help="white-noise simulations behind the anisotropy band of --plot (default 64)")
     p.add_argument("--generate", metavar="DIR",
@@ -66,13 +67,26 @@ def add_parser(subparsers) -> None:
     torus.add_argument("files", nargs="*", help="K point files of one N on [0, 1)^2; their periodograms are averaged")
     torus.add_argument("--basis", choices=("complex", "cos-cos"), default="complex", help="default complex (psa's)")
     torus.add_argument("--psa", action="store_true",
-                       help="psa's default rings: width int(5 sqrt N) / int(0.5 int(5 sqrt N)) from |k| = 0, k = 0 in "
-                            "ring 0 (with --generate: write psa's format)")
+                       help="psa's rings in its single-precision arithmetic: ftsize = (int)(frange / (2.f / sqrtf(N))) "
+                            "(int(5 sqrt N) but at N = 225, 900, ...), nbins = (int)(ftsize * fbinsize), width ftsize / "
+                            "nbins from |k| = 0, k = 0 in ring 0; files of different N as psa --avg; coordinates read "
+                            "into floats (with --generate: write psa's format)")
     torus.add_argument("--ring-width", metavar="W",
                        help="ring width in integer wavenumbers (default 1; e.g. 2, 2.5, 3/2)")
     torus.add_argument("--rings", type=_parsed("rings", _count, _at_least("rings", 1)),
                        help="number of rings from |k| = 1 (default 8); the grid they need must fit in 1 GiB")
     torus.add_argument("--wrap", action="store_true", help="take coordinates modulo 1 instead of refusing them")
+    torus.add_argument("--psa-config", metavar="FILE",
+                       help="with --psa: psa's config file (frange, fbinsize, rrange, rbinsize), read as psa reads "
+                            "its common/psa.cfg")
+    torus.add_argument("--stats", action="store_true",
+                       help="also psa's statistics (global and average minimum distance, orientational order, "
+                            "effective Nyquist frequency, oscillations) and its RDF, with white noise beside")
+    torus.add_argument("--white-sets", type=_parsed("white-sets", _count, _at_least("white-sets", 2, 100000)),
+                       default=None, help="white-noise runs behind the simulated references of --stats (default 20)")
+    torus.add_argument("--psa-raw", metavar="DIR",
+                       help="also write psa's raw curve files avg_rp.txt, avg_ani.txt (and avg_rdf.txt with --stats) "
+                            "to DIR, as psa --avg --raw writes them")
     _common(torus, "point sets on the torus", GENERATED_N)
     sphere = subparsers.add_parser(
         "sphere-rings",
@@ -145,27 +159,51 @@ def _generate(args) -> int:
 
 # ---- the torus ----
 
-def _layout(args, n_samples: int):
+def _layout(args, n_samples: int, psa_config=None):
     from whitenoise_verify.numeric.pointsets.rings import psa_layout, width_layout
 
     if args.psa:
         if args.ring_width is not None or args.rings is not None:
             raise InvalidArgument("--psa sets psa's rings; it cannot be combined with --ring-width or --rings")
-        return psa_layout(n_samples)
+        return psa_layout(n_samples, psa_config)
     return width_layout(args.ring_width or "1", 8 if args.rings is None else args.rings)
 
 
-def _torus(args) -> int:
-    from whitenoise_verify.numeric.pointsets.pointfiles import read_plane_points, read_point_sets
-    from whitenoise_verify.numeric.pointsets.torus import check_grid_memory, grid_radius, measure_layout
+def _check_torus_options(args) -> None:
+    if args.white_sets is not None and not args.stats:
+        raise InvalidArgument(f"--white-sets {args.white_sets} sets the simulations of --stats; add --stats")
+    if args.log and not args.plot:
+        raise InvalidArgument("--log sets the axis of --plot; add --plot OUT")
 
-    files, stacked = read_point_sets(args.files, read_plane_points, wrap=args.wrap)
-    n_samples = stacked.shape[1]
-    layout = _layout(args, n_samples)
-    check_grid_memory(grid_radius(layout), n_samples, f"psa's rings reach |k| = int(5 sqrt N) at N = {n_samples}: "
-                      f"use --ring-width and --rings instead" if args.psa else "use fewer or narrower rings")
-    rows, grid = measure_layout(args.basis, stacked, layout)
-    result = _torus_json(files, n_samples, args.basis, layout, rows)
+
+def _torus(args) -> int:
+    from whitenoise_verify.commands import psa_output
+    from whitenoise_verify.numeric.pointsets.torus import (DOUBLE_ROUNDING, SINGLE_ROUNDING, check_grid_memory,
+        grid_radius, measure_layout)
+
+    _check_torus_options(args)
+    psa_config = psa_output.config(args)
+    files, sets, n_samples, notes = psa_output.read_sets(args)
+    stacked = psa_output.spectrum_sets(sets, n_samples)
+    layout = _layout(args, n_samples, psa_config)
+    check_grid_memory(grid_radius(layout), n_samples, f"psa's rings reach |k| = ftsize = {grid_radius(layout)} at "
+                      f"N = {n_samples}: use --ring-width and --rings instead" if args.psa
+                      else "use fewer or narrower rings")
+    rows, grid = measure_layout(args.basis, stacked, layout, SINGLE_ROUNDING if args.psa else DOUBLE_ROUNDING)
+    result = _torus_json(files, n_samples, args.basis, layout, rows, psa=args.psa)
+    if notes:
+        result["notes"] = notes
+    if args.psa:
+        result["psa_config"] = psa_config.as_json()
+    if args.stats:
+        from tqdm import tqdm
+
+        replicas = args.white_sets or psa_output.DEFAULT_WHITE_SETS
+        with tqdm(total=replicas, desc="white-noise runs", unit="run", file=sys.stderr, delay=1.0,
+                  disable=None) as bar:
+            result.update(psa_output.statistics_section(sets, n_samples, psa_config, replicas, bar.update))
+    if args.psa_raw:
+        psa_output.write_raw(args.psa_raw, result, rows)
     if args.plot:
         _plot_torus(args, stacked, layout, rows, grid)
     _emit(args, result, _torus_text(result))
@@ -176,20 +214,36 @@ def _number(value):
     return None if value is None or (isinstance(value, float) and not math.isfinite(value)) else value
 
 
-def _torus_json(files, n_samples, basis, layout, rows) -> dict:
+ROUND_OFF_NOTE = ("~0: the ring's mean power is at round-off level (below N (eps + 2 pi |k| delta)^2 x 100, eps the "
+                  "transform's precision, delta the coordinates' rounding), so it has no anisotropy")
+
+
+def _torus_json(files, n_samples, basis, layout, rows, psa: bool = False) -> dict:
     scale = 2 / math.sqrt(n_samples)
-    return {
+    rings = []
+    for r in rows:
+        ring = {"r_low": r.r_low, "r_high": r.r_high, "psa_low": r.r_low * scale, "psa_high": r.r_high * scale,
+                "vectors": r.vectors, "radial_mean": _number(r.radial_mean), "anisotropy_db": _number(r.anisotropy_db),
+                "no_power": r.no_power, "round_off": r.round_off,
+                "ring_variance": _number(r.ring_variance), "white_radial_mean": _number(r.white_radial_mean),
+                "white_radial_mean_sd": _number(r.white_radial_mean_sd),
+                "white_anisotropy_db": _number(r.white_anisotropy_db),
+                "white_ring_variance": _number(r.white_ring_variance)}
+        if psa:
+            power, db = r.psa_values()
+            ring.update(psa_radial_mean=power, psa_anisotropy_db=_number(db))
+        rings.append(ring)
+    out = {
         "domain": "torus", "N": n_samples, "K": len(files), "basis": basis, "layout": layout.as_json(),
         "psa_frequency_scale": scale, "files": [{"path": f.path, "format": f.format} for f in files],
         "white_anisotropy_note": "white_anisotropy_db = 10 log10(E ring variance / (E radial mean)^2), exact",
-        "rings": [{"r_low": r.r_low, "r_high": r.r_high, "psa_low": r.r_low * scale, "psa_high": r.r_high * scale,
-                   "vectors": r.vectors, "radial_mean": _number(r.radial_mean),
-                   "anisotropy_db": _number(r.anisotropy_db),
-                   "ring_variance": _number(r.ring_variance), "white_radial_mean": _number(r.white_radial_mean),
-                   "white_radial_mean_sd": _number(r.white_radial_mean_sd),
-                   "white_anisotropy_db": _number(r.white_anisotropy_db),
-                   "white_ring_variance": _number(r.white_ring_variance)} for r in rows],
+        "no_power_note": ROUND_OFF_NOTE.split(": ", 1)[1],
+        "rings": rings,
     }
+    if psa:
+        out["psa_values_note"] = ("psa_radial_mean and psa_anisotropy_db are what psa writes: 0 and 0 dB for an empty "
+                                  "ring, -inf dB (null here) for a ring of one vector, otherwise the measured values")
+    return out
 
 
 def _shown(value, spec: str, width: int) -> str:
@@ -204,10 +258,14 @@ def _formats(files) -> str:
 def _layout_words(layout: dict) -> str:
     where = "k = 0 in ring 0" if layout["k0_included"] else "k = 0 left out"
     name = "psa's rings: " if layout["name"] == "psa" else ""
-    return f"{name}{layout['count']} rings of width {layout['width_exact']} from |k| = {layout['start']:g}, {where}"
+    single = ", binned in single precision as psa bins" if layout.get("arithmetic", "exact") != "exact" else ""
+    return (f"{name}{layout['count']} rings of width {layout['width_exact']} from |k| = {layout['start']:g}, "
+            f"{where}{single}")
 
 
 def _torus_text(result: dict) -> str:
+    from whitenoise_verify.commands.psa_output import significant, stats_text
+
     sets = f"point set{'s' if result['K'] != 1 else ''}"
     lines = [f"K = {result['K']} {sets} of N = {result['N']} ({_formats(result['files'])}) on the torus, "
              f"{result['basis']} basis; {_layout_words(result['layout'])}",
@@ -215,15 +273,24 @@ def _torus_text(result: dict) -> str:
              f"{'anisotropy dB':>15}{'white dB':>10}"]
     for r in result["rings"]:
         ring = f"{r['r_low']:g} <= |k| < {r['r_high']:g}"
-        sd = "" if r["white_radial_mean_sd"] is None else f"({r['white_radial_mean_sd']:.4f})"
-        lines.append(f"{ring:<22}{r['vectors']:>8}{_shown(r['radial_mean'], '.4f', 13)}"
-                     f"{_shown(r['white_radial_mean'], '.4f', 9)}{sd:>9}{_shown(r['anisotropy_db'], '.3f', 15)}"
-                     f"{_shown(r['white_anisotropy_db'], '.3f', 10)}")
-    if any(r["anisotropy_db"] is None or r["white_anisotropy_db"] is None for r in result["rings"]):
+        sd = "" if r["white_radial_mean_sd"] is None else f"({significant(r['white_radial_mean_sd'], 3)})"
+        mean = significant(r["radial_mean"]) + ("~0" if r["no_power"] else "")
+        lines.append(f"{ring:<22}{r['vectors']:>8}{mean:>13}{significant(r['white_radial_mean']):>9}{sd:>9}"
+                     f"{_shown(r['anisotropy_db'], '.3f', 15)}{_shown(r['white_anisotropy_db'], '.3f', 10)}")
+    if any(r["no_power"] for r in result["rings"]):
+        lines.append(ROUND_OFF_NOTE)
+    if any((r["anisotropy_db"] is None and not r["no_power"]) or r["white_anisotropy_db"] is None
+           for r in result["rings"]):
         lines.append("none: the ring has fewer than 2 vectors, or its values are all equal (complex basis, N = 1: "
-                     "P = 1 at every k), so its anisotropy has no dB value")
+                     "P = 1 at every k), so its anisotropy has no dB value" +
+                     ("; psa writes 0 and 0 dB for an empty ring, -inf dB for one vector" if "psa_config" in result
+                      else ""))
     lines.append("white: exact expectations for white noise of the same N, K, basis and rings; dB = 10 log10(E ring "
                  "variance / (E radial mean)^2); psa's frequency = |k| * 2/sqrt(N)")
+    lines.extend(result.get("notes", []))
+    if "statistics" in result:
+        lines.append("")
+        lines.extend(stats_text(result))
     return "\n".join(lines)
 
 
@@ -231,14 +298,25 @@ def _emit(args, result: dict, text: str) -> None:
     if args.json:
         print(identity.dumps(result, indent=1))
     elif getattr(args, "csv", False):
-        table = result["rings"] if "rings" in result else result["degrees"]
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=list(table[0]), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows({k: ("" if v is None else v) for k, v in row.items()} for row in table)
-        sys.stdout.write(buffer.getvalue())
+        sys.stdout.write(_csv(result["rings"] if "rings" in result else result["degrees"]))
+        if "statistics" in result:  # --stats: two more tables, each after a '# name' line
+            statistics = [{"statistic": name, "value": entry["value"], "white_kind": entry["white"]["kind"],
+                           "white_mean": entry["white"]["mean"],
+                           "white_sd": entry["white"].get("simulated", entry["white"])["sd"]}
+                          for name, entry in result["statistics"].items()]
+            sys.stdout.write("\n# statistics\n" + _csv(statistics) + "\n# rdf\n" + _csv(result["rdf"]))
     else:
         print(text)
+
+
+def _csv(table: list[dict]) -> str:
+    if not table:
+        return ""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(table[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({k: ("" if v is None else v) for k, v in row.items()} for row in table)
+    return buffer.getvalue()
 
 
 def _figure_paths(out: str):

@@ -183,9 +183,35 @@ def wavevectors(k_max: int) -> tuple[np.ndarray, np.ndarray]:
     return np.meshgrid(k, k, indexing="ij")
 
 
+TRANSFORM_EPS = 1e-12
+"""finufft's requested precision in ``averaged_periodogram``: |F| is off by at most about eps * N."""
+DOUBLE_ROUNDING = 2.0**-53
+"""How far a coordinate read into a double may be from the file's decimal (half an ulp below 1)."""
+SINGLE_ROUNDING = 2.0**-25
+"""The same for a float, as psa reads its coordinates."""
+ROUND_OFF_MARGIN = 100.0
+"""A factor 10 in amplitude on the bounds below, so that a ring called round-off is far inside them."""
+
+
+def round_off_floor(n_samples: int, k_outer: float, coordinate_rounding: float = DOUBLE_ROUNDING) -> float:
+    """The largest ring mean that rounding alone can produce in a ring reaching |k| = k_outer.
+
+    F(k) = sum_j exp(-2 pi i k . x_j) is off by at most eps N from the transform and by at
+    most 2 pi |k| delta N from coordinates off by delta (each phase moves by 2 pi |k| delta),
+    so P = |F|^2 / N by at most N (eps + 2 pi |k| delta)^2: a ring whose mean is below that
+    (times ``ROUND_OFF_MARGIN``) holds no power that can be told from zero, and its
+    anisotropy, a ratio of two round-off values, is undefined (a regular grid's empty rings).
+    """
+    return ROUND_OFF_MARGIN * n_samples * (TRANSFORM_EPS + 2 * math.pi * k_outer * coordinate_rounding) ** 2
+
+
 @dataclass(frozen=True)
 class RingRow:
-    """One ring of a user's K point sets, next to exact white noise for the same N, K, basis and ring."""
+    """One ring of a user's K point sets, next to exact white noise for the same N, K, basis and ring.
+
+    ``round_off`` is ``round_off_floor`` for this ring: a radial mean at or below it is
+    power at round-off level, and the ring has no anisotropy (``no_power``).
+    """
 
     r_low: float
     r_high: float
@@ -195,6 +221,7 @@ class RingRow:
     white_radial_mean: float | None
     white_radial_mean_sd: float | None
     white_ring_variance: float | None
+    round_off: float = 0.0
 
     @staticmethod
     def _db(variance, mean):
@@ -204,13 +231,33 @@ class RingRow:
         return float(10 * np.log10(variance / mean**2))
 
     @property
+    def no_power(self) -> bool:
+        """The ring has vectors, but its mean power is at round-off level (see ``round_off_floor``)."""
+        return self.radial_mean is not None and not self.radial_mean > self.round_off
+
+    @property
     def anisotropy_db(self) -> float | None:
-        return self._db(self.ring_variance, self.radial_mean)
+        return None if self.no_power else self._db(self.ring_variance, self.radial_mean)
 
     @property
     def white_anisotropy_db(self) -> float | None:
         """10 log10(E s^2 / (E mean)^2): the exact expectations of numerator and denominator."""
         return self._db(self.white_ring_variance, self.white_radial_mean)
+
+    def psa_values(self) -> tuple[float, float]:
+        """(radial power, anisotropy dB) as psa writes them: 0 and 0 dB for an empty ring, -inf dB for one vector.
+
+        Periodogram::RadialPower leaves an empty ring at 0; Anisotropy divides the sum of
+        squares by Nr - 1 only when Nr > 1 and gives 1 (0 dB) when the mean is 0.
+        """
+        if not self.vectors:
+            return 0.0, 0.0
+        mean = float(self.radial_mean)
+        if self.vectors == 1:
+            return mean, (-math.inf if mean > 0 else 0.0)
+        if not mean > 0:
+            return mean, 0.0
+        return mean, float(10 * np.log10(self.ring_variance / mean**2)) if self.ring_variance > 0 else -math.inf
 
 
 @cache
@@ -288,7 +335,7 @@ def ring_moments(grid: np.ndarray, layout: RingLayout) -> tuple[np.ndarray, np.n
     """(ring of each grid vector, ring sizes, ring means, unbiased ring variances) of a periodogram grid."""
     k_max = (grid.shape[0] - 1) // 2
     kx, ky = wavevectors(k_max)
-    ring = layout.ring_index(kx**2 + ky**2).ravel()
+    ring = layout.ring_of(kx, ky).ravel()
     values = grid.ravel()
     inside = ring >= 0
     sizes = np.bincount(ring[inside], minlength=layout.count)
@@ -300,10 +347,13 @@ def ring_moments(grid: np.ndarray, layout: RingLayout) -> tuple[np.ndarray, np.n
     return ring, sizes, means, variances
 
 
-def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tuple[list[RingRow], np.ndarray]:
+def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout,
+                   coordinate_rounding: float = DOUBLE_ROUNDING) -> tuple[list[RingRow], np.ndarray]:
     """Each ring's radial mean and unbiased variance of the K-averaged periodogram, with exact white noise beside.
 
-    Returns the rows and the averaged periodogram grid (for the picture).
+    Returns the rows and the averaged periodogram grid (for the picture).  ``coordinate_rounding``
+    is how far the coordinates may be from the file's values (``SINGLE_ROUNDING`` when they
+    were read into floats, as psa does); it sets each ring's ``round_off`` level.
     """
     runs_k, n_samples, _ = point_sets.shape
     k_max = grid_radius(layout)
@@ -318,6 +368,8 @@ def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout) -> tu
         n = int(sizes[i])
         members = flat_vectors[starts[i]:starts[i] + n]
         white_mean, white_sd, white_var = white_ring(basis, members, n_samples, runs_k) if n else (None, None, None)
+        reach = float(np.sqrt((members**2).sum(axis=1).max())) if n else float(high)
         rows.append(RingRow(float(low), float(high), n, float(means[i]) if n else None,
-                            float(variances[i]) if n >= 2 else None, white_mean, white_sd, white_var))
+                            float(variances[i]) if n >= 2 else None, white_mean, white_sd, white_var,
+                            round_off_floor(n_samples, reach, coordinate_rounding)))
     return rows, grid
