@@ -8,7 +8,8 @@ point sets; (6, N, block) pooled blocks (``numeric.montecarlo.pooled``); (7, N, 
 frequency-vector blocks (``numeric.montecarlo.torus_vectors``);
 tag 10, point sets from users (issue 10): (10, 0, N, K) the white-noise
 anisotropy band of ``torus-rings --plot``, (10, 1, N, tag) ``sphere-rings --generate``,
-(10, 2, N, K) the band of ``sphere-rings --plot``, (10, 3, ...) the tests' own sets;
+(10, 2, N, K) the band of ``sphere-rings --plot``, (10, 3, ...) the tests' own sets,
+(10, 4, N, K, replica) the simulated white-noise references of ``torus-rings --stats`` (issue 20);
 tag 12, surfaces (issue 12): (12, 0, N, K) surface white-noise point sets (``surface-rings --generate``);
 (12, 1, N, block) and (12, 4, N, block) surface Monte Carlo blocks (modes, bands);
 (12, 2, vertices) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces;

@@ -94,6 +94,9 @@ def add_parser(subparsers) -> None:
     sphere.add_argument("files", nargs="*", help="K files of one N of unit vectors ('x y z' lines, CSV, .npy)")
     sphere.add_argument("--lmax", type=_parsed("lmax", _count, _at_least("lmax", 1, MAX_LMAX)), default=DEFAULT_LMAX,
                         help=f"largest degree (default {DEFAULT_LMAX}, at most {MAX_LMAX})")
+    sphere.add_argument("--per-mode-anisotropy", action="store_true",
+                        help="also the old per-degree anisotropy over the 2l+1 real harmonics of the z axis; it "
+                             "depends on that basis (rotating the points changes it)")
     sphere.add_argument("--normalize", action="store_true",
                         help="scale the vectors onto the sphere instead of refusing those off it by more than 1e-6")
     _common(sphere, "point sets on the sphere", GENERATED_N)
@@ -115,6 +118,8 @@ def run(args) -> int:
                               f"--generate DIR; with point files, N and K come from the files")
     if not args.files:
         raise InvalidArgument(f"{args.command} needs point files, or --generate DIR")
+    if args.log and not args.plot:
+        raise InvalidArgument("--log sets the axis of --plot; add --plot OUT")
     return _sphere(args) if args.command == "sphere-rings" else _torus(args)
 
 
@@ -172,8 +177,6 @@ def _layout(args, n_samples: int, psa_config=None):
 def _check_torus_options(args) -> None:
     if args.white_sets is not None and not args.stats:
         raise InvalidArgument(f"--white-sets {args.white_sets} sets the simulations of --stats; add --stats")
-    if args.log and not args.plot:
-        raise InvalidArgument("--log sets the axis of --plot; add --plot OUT")
 
 
 def _torus(args) -> int:
@@ -348,41 +351,71 @@ def _plot_torus(args, stacked, layout, rows, grid) -> None:
     base = _figure_paths(args.plot)
     runs_k, n_samples, _ = stacked.shape
     band = white_torus_band(args.basis, n_samples, runs_k, layout, args.band_sets, seed=0)
-    _save([("", torus_rings_figure(rows, band, n_samples, runs_k, args.basis, layout)),
+    _save([("", torus_rings_figure(rows, band, n_samples, runs_k, args.basis, layout, args.log)),
            ("-periodogram", periodogram_image(grid, n_samples, runs_k, args.basis, layout))], base)
 
 
 # ---- the sphere ----
 
+PER_MODE_NOTE = ("per-mode: the variance over the 2l+1 real harmonics of the z axis, which depends on that basis "
+                 "(rotate the points and it changes); the default anisotropy is its expectation over a Haar-random "
+                 "orthonormal basis of the degree, which does not")
+
+
 def _sphere(args) -> int:
+    from whitenoise_verify.commands.psa_output import significant
     from whitenoise_verify.numeric.pointsets.pointfiles import read_point_sets, read_sphere_points
     from whitenoise_verify.numeric.pointsets.sphere import measure_degrees
 
     files, stacked = read_point_sets(args.files, read_sphere_points, normalize=args.normalize)
     n_samples = stacked.shape[1]
     rows = measure_degrees(stacked, args.lmax)
+    per_mode = args.per_mode_anisotropy
+    degrees = []
+    for r in rows:
+        degree = {"l": r.l, "modes": r.modes, "radial_mean": r.radial_mean, "anisotropy_db": _number(r.anisotropy_db),
+                  "no_power": r.no_power, "haar_variance": _number(r.haar_variance),
+                  "white_radial_mean": r.white_radial_mean, "white_radial_mean_sd": r.white_radial_mean_sd,
+                  "white_anisotropy_db": _number(r.white_anisotropy_db),
+                  "white_haar_variance": _number(r.white_haar_variance)}
+        if per_mode:
+            degree.update(per_mode_anisotropy_db=_number(r.per_mode_anisotropy_db), ring_variance=r.ring_variance,
+                          white_per_mode_anisotropy_db=_number(r.white_per_mode_anisotropy_db),
+                          white_ring_variance=r.white_ring_variance)
+        degrees.append(degree)
     result = {
         "domain": "sphere", "N": n_samples, "K": len(files), "basis": "real spherical harmonics, E Y^2 = 1",
         "lmax": args.lmax, "files": [{"path": f.path, "format": f.format} for f in files],
-        "degrees": [{"l": r.l, "modes": r.modes, "radial_mean": r.radial_mean,
-                     "anisotropy_db": _number(r.anisotropy_db),
-                     "ring_variance": r.ring_variance, "white_radial_mean": r.white_radial_mean,
-                     "white_radial_mean_sd": r.white_radial_mean_sd, "white_anisotropy_db": r.white_anisotropy_db,
-                     "white_ring_variance": r.white_ring_variance} for r in rows],
+        "anisotropy_note": "anisotropy_db: the expected variance over m for a Haar-random orthonormal basis of each "
+                           "degree / radial mean^2, in dB; the same for every rotation of the points",
+        "degrees": degrees,
     }
+    if per_mode:
+        result["per_mode_note"] = PER_MODE_NOTE
     if args.plot:
         from whitenoise_verify.numeric.plots.rings import sphere_rings_figure
 
-        _save([("", sphere_rings_figure(rows, n_samples, len(files), args.band_sets))], _figure_paths(args.plot))
+        _save([("", sphere_rings_figure(rows, n_samples, len(files), args.band_sets, log=args.log,
+                                        per_mode=per_mode))], _figure_paths(args.plot))
     sets = f"point set{'s' if len(files) != 1 else ''}"
     lines = [f"K = {len(files)} {sets} of N = {n_samples} ({_formats(result['files'])}) on the sphere; "
              f"per degree l, the 2l+1 real harmonics",
-             f"{'l':>3}{'modes':>7}{'radial mean':>13}{'white':>9}{'(sd)':>9}{'anisotropy dB':>15}{'white dB':>10}"]
+             f"{'l':>3}{'modes':>7}{'radial mean':>13}{'white':>9}{'(sd)':>9}{'anisotropy dB':>15}{'white dB':>10}"
+             + (f"{'per-mode dB':>13}{'white':>9}" if per_mode else "")]
     for d in result["degrees"]:
-        lines.append(f"{d['l']:>3}{d['modes']:>7}{d['radial_mean']:13.4f}{d['white_radial_mean']:9.4f}"
-                     f"{'(' + format(d['white_radial_mean_sd'], '.4f') + ')':>9}{_shown(d['anisotropy_db'], '.3f', 15)}"
-                     f"{d['white_anisotropy_db']:10.3f}")
-    lines.append("white: exact expectations for uniform points of the same N and K (kappa_lm and the modes' "
-                 "covariances); dB = 10 log10(E variance over m / (E radial mean)^2)")
+        mean = significant(d["radial_mean"]) + ("~0" if d["no_power"] else "")
+        lines.append(f"{d['l']:>3}{d['modes']:>7}{mean:>13}{significant(d['white_radial_mean']):>9}"
+                     f"{'(' + significant(d['white_radial_mean_sd'], 3) + ')':>9}"
+                     f"{_shown(d['anisotropy_db'], '.3f', 15)}{_shown(d['white_anisotropy_db'], '.3f', 10)}"
+                     + (f"{_shown(d['per_mode_anisotropy_db'], '.3f', 13)}"
+                        f"{_shown(d['white_per_mode_anisotropy_db'], '.3f', 9)}" if per_mode else ""))
+    if any(d["no_power"] for d in result["degrees"]):
+        lines.append("~0: the degree's mean power is at round-off level (below 100 N (1e-14)^2), so it has no "
+                     "anisotropy")
+    lines.append("anisotropy: the variance over m expected for a Haar-random orthonormal basis of the degree / radial "
+                 "mean^2 (the same for every rotation of the points); white: exact expectations for uniform points "
+                 "of the same N and K (kappa_lm and the modes' covariances)")
+    if per_mode:
+        lines.append(PER_MODE_NOTE)
     _emit(args, result, "\n".join(lines))
     return EXIT_OK

@@ -41,6 +41,14 @@ def add_parser(subparsers) -> None:
                         f"(default {DEFAULT_TOLERANCE:g})")
     p.add_argument("--json", action="store_true", help="print the bands as JSON")
     p.add_argument("--plot", metavar="OUT", help="also draw the bands to OUT.png and OUT.pdf")
+    p.add_argument("--log", action="store_true", help="with --plot: the radial mean on a logarithmic axis")
+    p.add_argument("--per-mode-anisotropy", action="store_true",
+                   help="also the old anisotropy over the modes of the basis the solver (and a fixed vertex weight) "
+                        "chose inside each degenerate eigenspace; it depends on that choice (vertex order, rotation)")
+    p.add_argument("--eigenspace-gap", type=_argument("eigenspace gap", float, "a number", _positive("eigenspace gap")),
+                   default=None,
+                   help="eigenvalues closer than this (relative) form one eigenspace (default 1e-6: equal by "
+                        "symmetry); e.g. 1e-2 also joins the clusters a discretized sphere splits a degree into")
     p.add_argument("--generate", metavar="DIR", help="instead, write area-uniform white-noise point sets to DIR")
     p.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")), default=256,
                    help="points per generated set (default 256)")
@@ -167,44 +175,86 @@ def _range(envelope, j: int, stat: int, digits: int) -> str:
     return f" [{low:.{digits}f}, {high:.{digits}f}]"
 
 
-def _table(mesh_name, basis, measured, n_samples: int, runs_k: int, envelope=None) -> str:
+PER_MODE_NOTE = ("per-mode: the variance over the modes of the basis chosen inside each degenerate eigenspace (by "
+                 "the solver and a fixed vertex weight); it depends on that choice, e.g. on the vertex order")
+ANISOTROPY_NOTE = ("anisotropy: the band variance expected over a Haar-random orthonormal basis of each eigenspace "
+                   "/ radial mean^2, in dB: the same for every basis the solver may return, every vertex order and "
+                   "every rotation of mesh and points")
+
+
+def _db_text(value: float, se: float, width: int = 8) -> str:
+    if not math.isfinite(value):
+        return f"{'none':>{width}} {'':8}"
+    return f"{value:{width}.3f} ({se:6.3f})" if math.isfinite(se) else f"{value:{width}.3f} {'':8}"
+
+
+def _table(mesh_name, basis, measured, n_samples: int, runs_k: int, envelope=None, per_mode: bool = False) -> str:
+    from whitenoise_verify.commands.psa_output import significant
+
     lines = [f"mesh {mesh_name}: {len(basis.mesh.vertices)} vertices, {len(basis.mesh.faces)} triangles, "
              f"area {basis.mesh.area:.6g}; {len(basis.eigenvalues)} modes, sqrt(lambda) "
              f"{basis.frequencies[0]:.4g} .. {basis.frequencies[-1]:.4g}",
              f"{runs_k} point sets of N = {n_samples}; per band: measured (jackknife SE over the K sets) and "
              f"exact white noise of the same N and K (its SD for the radial mean)"
              + ("; [5%, 95%] of simulated white-noise measurements" if envelope is not None else ""),
-             f"  {'band':<34} {'modes':>5}  {'radial mean':>17} {'white':>16}  {'anisotropy dB':>18} {'white':>9}"]
+             f"  {'band':<34} {'modes':>5} {'spaces':>7}  {'radial mean':>19} {'white':>16}  {'anisotropy dB':>17} "
+             f"{'white':>9}" + (f"  {'per-mode dB':>17} {'white':>8}" if per_mode else "")]
     if not measured[-1].reference.band.complete:
         lines.insert(2, "(cut): the last band has more modes than --modes computed; raise --modes to fill it")
+    silent = False
     for j, m in enumerate(measured):
         r, ref = m.ring, m.reference
-        lines.append(f"  {r.label:<34} {r.size:>5}  {r.mean:8.4f} ({r.mean_se:6.4f}) {ref.mean:7.4f} ({ref.mean_sd:6.4f})"
-                     f"{_range(envelope, j, 0, 3)}  {r.anisotropy_db:8.3f} ({m.anisotropy_db_se:6.3f}) "
-                     f"{ref.anisotropy_db:9.3f}{_range(envelope, j, 1, 2)}")
+        spaces = "+".join(str(len(space)) for space in ref.spaces) or "-"
+        empty = not math.isfinite(r.ring_variance) and r.size > 1
+        silent |= empty
+        mean = significant(r.mean) + ("~0" if empty else "")
+        line = (f"  {r.label:<34} {r.size:>5} {spaces:>7}  {mean:>10} ({significant(r.mean_se, 3):>6}) "
+                f"{ref.mean:7.4f} ({ref.mean_sd:6.4f}){_range(envelope, j, 0, 3)}  "
+                f"{_db_text(r.anisotropy_db, m.anisotropy_db_se)} {ref.anisotropy_db:9.3f}{_range(envelope, j, 1, 2)}")
+        if per_mode:
+            line += f"  {_db_text(m.per_mode_anisotropy_db, m.per_mode_anisotropy_db_se)} {ref.per_mode_anisotropy_db:8.3f}"
+        lines.append(line)
+    lines.append("spaces: the dimensions of the band's eigenspaces; " + ANISOTROPY_NOTE)
+    if silent:
+        lines.append("~0: the band's mean power is at round-off level (below 100 N (1e-10)^2), so it has no anisotropy")
+    if per_mode:
+        lines.append(PER_MODE_NOTE)
     return "\n".join(lines)
 
 
-def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int, envelope=None) -> dict:
+def _as_json(mesh_name, files, basis, measured, width: float, n_samples: int, runs_k: int, envelope=None,
+             per_mode: bool = False) -> dict:
     finite = lambda x: x if math.isfinite(x) else None  # noqa: E731 (JSON has no NaN)
-    bands = [dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
-                  complete=m.reference.band.complete,
-                  eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
-                  kappa=m.reference.kappa.tolist(),
-                  radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
-                  white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
-                  band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.variance),
-                  anisotropy_db=finite(m.ring.anisotropy_db), anisotropy_db_se=finite(m.anisotropy_db_se),
-                  white_anisotropy_db=finite(m.reference.anisotropy_db),
-                  **({} if envelope is None else dict(white_radial_mean_5_95=envelope[j, 0].tolist(),
-                                                      white_anisotropy_db_5_95=envelope[j, 1].tolist())))
-             for j, m in enumerate(measured)]
-    return dict(mesh=mesh_name, vertices=len(basis.mesh.vertices), triangles=len(basis.mesh.faces),
-                area=basis.mesh.area, modes=len(basis.eigenvalues), band_width=width, N=n_samples, K=runs_k,
-                files=list(files), bands=bands)
+    bands = []
+    for j, m in enumerate(measured):
+        band = dict(low=m.reference.band.low, high=m.reference.band.low + width, modes=m.ring.size,
+                    complete=m.reference.band.complete,
+                    eigenvalues=basis.eigenvalues[m.reference.band.modes].tolist(),
+                    eigenspaces=[len(space) for space in m.reference.spaces],
+                    kappa=m.reference.kappa.tolist(),
+                    radial_mean=m.ring.mean, radial_mean_se=finite(m.ring.mean_se),
+                    white_radial_mean=m.reference.mean, white_radial_mean_sd=m.reference.mean_sd,
+                    band_variance=finite(m.ring.ring_variance), white_band_variance=finite(m.reference.haar_variance),
+                    anisotropy_db=finite(m.ring.anisotropy_db), anisotropy_db_se=finite(m.anisotropy_db_se),
+                    white_anisotropy_db=finite(m.reference.anisotropy_db),
+                    **({} if envelope is None else dict(white_radial_mean_5_95=envelope[j, 0].tolist(),
+                                                        white_anisotropy_db_5_95=envelope[j, 1].tolist())))
+        if per_mode:
+            band.update(per_mode_band_variance=finite(m.per_mode_variance),
+                        per_mode_anisotropy_db=finite(m.per_mode_anisotropy_db),
+                        per_mode_anisotropy_db_se=finite(m.per_mode_anisotropy_db_se),
+                        white_per_mode_band_variance=finite(m.reference.variance),
+                        white_per_mode_anisotropy_db=finite(m.reference.per_mode_anisotropy_db))
+        bands.append(band)
+    out = dict(mesh=mesh_name, vertices=len(basis.mesh.vertices), triangles=len(basis.mesh.faces),
+               area=basis.mesh.area, modes=len(basis.eigenvalues), band_width=width, N=n_samples, K=runs_k,
+               files=list(files), anisotropy_note=ANISOTROPY_NOTE, bands=bands)
+    if per_mode:
+        out["per_mode_note"] = PER_MODE_NOTE
+    return out
 
 
-def figure(measured, title: str, envelope=None):
+def figure(measured, title: str, envelope=None, log: bool = False):
     import numpy as np
 
     import matplotlib
@@ -222,8 +272,12 @@ def figure(measured, title: str, envelope=None):
     else:
         top.bar(centre, envelope[:, 0, 1] - envelope[:, 0, 0], bottom=envelope[:, 0, 0], **shade)
         bottom.bar(centre, envelope[:, 1, 1] - envelope[:, 1, 0], bottom=envelope[:, 1, 0], **shade)
+    if log:
+        top.set_yscale("log")
     top.axhline(1.0, color="k", lw=1)
-    top.errorbar(centre, [m.ring.mean for m in measured], yerr=[m.ring.mean_se for m in measured], fmt="o",
+    means = np.array([m.ring.mean for m in measured], dtype=float)
+    top.errorbar(centre, np.where(means > 0, means, np.nan) if log else means,
+                 yerr=[m.ring.mean_se for m in measured], fmt="o",
                  ms=4, color="tab:blue", label="measured +- jackknife SE")
     top.set_ylabel("radial mean")
     top.legend(loc="upper right", fontsize=8)
@@ -239,25 +293,29 @@ def figure(measured, title: str, envelope=None):
     return fig
 
 
-def _plot(measured, out: str, title: str, envelope=None) -> None:
+def _plot(measured, out: str, title: str, envelope=None, log: bool = False) -> None:
     from whitenoise_verify.io import output_directory, save_figure_atomic
 
     target = Path(out)
     if target.suffix.lower() in (".png", ".pdf"):  # "--plot bands.png" means the stem bands
         target = target.with_suffix("")
     output_directory(str(target.parent) if str(target.parent) else ".")
-    fig = figure(measured, title, envelope)
+    fig = figure(measured, title, envelope, log)
     for suffix in (".png", ".pdf"):
         print(f"wrote {save_figure_atomic(fig, target.with_name(target.name + suffix))}", file=sys.stderr)
 
 
 def run(args) -> int:
-    from whitenoise_verify.numeric.surfaces.bands import (bands, check_band_width, default_band_width,
-        measure_bands, periodograms, reference)
+    from whitenoise_verify.numeric.pointsets.eigenspaces import DEGENERATE_GAP
+    from whitenoise_verify.numeric.surfaces.bands import (bands, check_band_width, coefficients, default_band_width,
+        measure_bands, reference)
 
     from whitenoise_verify.commands.surface_files import read_mesh, require_surface_libraries
 
     require_surface_libraries()
+    if args.log and not args.plot:
+        raise InvalidArgument("--log sets the axis of --plot; add --plot OUT")
+    gap = DEGENERATE_GAP if args.eigenspace_gap is None else args.eigenspace_gap
     instead = [name for name, given in (("--generate", args.generate), ("--check", args.check)) if given is not None]
     if not args.files and not instead:
         raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR, or --check RUNS")
@@ -267,26 +325,29 @@ def run(args) -> int:
     width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
     basis, next_frequency = _eigenbasis(mesh, args.modes)
     if args.check is not None:
-        return _check(basis, bands(basis, width, next_frequency), args.check, args.seed, args.json)
+        return _check(basis, bands(basis, width, next_frequency, gap), args.check, args.seed, args.json)
     if args.generate is not None:
         return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
     triangles, barycentric = _located(mesh, args.files, args.tolerance)
     runs_k, n_samples = triangles.shape
-    band_list = bands(basis, width, next_frequency)
-    measured = measure_bands(periodograms(basis, triangles, barycentric), n_samples, band_list,
-                             reference(basis, band_list, n_samples, runs_k))
+    band_list = bands(basis, width, next_frequency, gap)
+    references = reference(basis, band_list, n_samples, runs_k, gap)
+    measured = measure_bands(None, n_samples, band_list, references,
+                             coefficients=coefficients(basis, triangles, barycentric))
     envelope = None
     if args.envelope is not None:
         from whitenoise_verify.numeric.surfaces.bands import white_envelope
 
-        envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed)
+        envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed,
+                                  spaces=[ref.spaces for ref in references])
+    per_mode = args.per_mode_anisotropy
     if args.json:
-        print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),
-                         indent=1))
+        print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope,
+                                      per_mode), indent=1))
     else:
-        print(_table(args.mesh, basis, measured, n_samples, runs_k, envelope))
+        print(_table(args.mesh, basis, measured, n_samples, runs_k, envelope, per_mode))
     if args.plot:
-        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}", envelope)
+        _plot(measured, args.plot, f"{Path(args.mesh).name}: {runs_k} sets of N = {n_samples}", envelope, args.log)
     return EXIT_OK
 
 

@@ -50,9 +50,15 @@ def white_torus_band(basis: str, n_samples: int, runs_k: int, layout, sets: int,
     return band
 
 
-def white_sphere_band(n_samples: int, runs_k: int, lmax: int, sets: int, seed: int = 0) -> np.ndarray:
-    """As ``white_torus_band`` per degree l = 1 .. lmax (stream key (10, 2, N, K))."""
-    from whitenoise_verify.numeric.pointsets.sphere import averaged_degree_periodogram
+def white_sphere_band(n_samples: int, runs_k: int, lmax: int, sets: int, seed: int = 0,
+                      per_mode: bool = False) -> np.ndarray:
+    """As ``white_torus_band`` per degree l = 1 .. lmax (stream key (10, 2, N, K)).
+
+    The anisotropy is the Haar (basis-independent) one, or with ``per_mode`` the fixed
+    harmonics' variance over m.
+    """
+    from whitenoise_verify.numeric.pointsets.eigenspaces import haar_band
+    from whitenoise_verify.numeric.pointsets.sphere import degree_coefficients
 
     rng = stream(seed, 10, 2, n_samples, runs_k)
     values = np.empty((sets, lmax))
@@ -60,19 +66,28 @@ def white_sphere_band(n_samples: int, runs_k: int, lmax: int, sets: int, seed: i
         u = rng.random((2, runs_k, n_samples))
         z, azimuth = 2.0 * u[0] - 1.0, 2.0 * np.pi * u[1]
         r = np.sqrt(1.0 - z * z)
-        p = averaged_degree_periodogram(np.stack([r * np.cos(azimuth), r * np.sin(azimuth), z], axis=-1), lmax)
+        a = degree_coefficients(np.stack([r * np.cos(azimuth), r * np.sin(azimuth), z], axis=-1), lmax)
         start = 0
         for l in range(1, lmax + 1):
-            ring = p[start:start + 2 * l + 1]
+            block = a[:, start:start + 2 * l + 1]
             start += 2 * l + 1
-            values[s, l - 1] = _db(ring.var(ddof=1), ring.mean())
+            p = (block**2).mean(axis=0)
+            variance = p.var(ddof=1) if per_mode else haar_band(block, [np.arange(2 * l + 1)])[1]
+            values[s, l - 1] = _db(variance, p.mean())
     return np.percentile(values, BAND_PERCENTILES, axis=0)
 
 
-def _panels(x, xlabel, mean, white_mean, white_sd, aniso_db, white_db, band, title):
+def _panels(x, xlabel, mean, white_mean, white_sd, aniso_db, white_db, band, title, log=False):
+    """The two panels; ``log`` puts the radial mean on a logarithmic axis (values <= 0 left out: gaps)."""
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     white_mean, white_sd = np.asarray(white_mean, dtype=float), np.asarray(white_sd, dtype=float)
-    top.fill_between(x, white_mean - 2 * white_sd, white_mean + 2 * white_sd, step="mid", color="0.8",
+    mean = np.asarray(mean, dtype=float)
+    low = white_mean - 2 * white_sd
+    if log:
+        top.set_yscale("log")
+        mean = np.where(mean > 0, mean, np.nan)
+        low = np.where(low > 0, low, np.nan)
+    top.fill_between(x, low, white_mean + 2 * white_sd, step="mid", color="0.8",
                      label="white noise: exact E +- 2 sigma (exact)")
     top.step(x, white_mean, where="mid", color="0.3", lw=1, label="white noise: exact E")
     top.plot(x, mean, "o-", ms=3, lw=0.8, color="tab:blue", label="these point sets")
@@ -93,11 +108,12 @@ def _none_to_nan(values):
     return np.array([np.nan if v is None else v for v in values], dtype=float)
 
 
-def torus_rings_figure(rows, band, n_samples: int, runs_k: int, basis: str, layout):
+def torus_rings_figure(rows, band, n_samples: int, runs_k: int, basis: str, layout, log: bool = False):
     """Radial mean and anisotropy per ring at the ring centres, integer wavenumbers below, psa's units on top.
 
     The ring holding k = 0 (psa's ring 0, where P(0) = N) is written in a box instead of
-    drawn: on the same axis it would flatten every other ring.
+    drawn: on the same axis it would flatten every other ring.  Rings without power
+    (round-off level) have no anisotropy: a gap, and a note in the lower panel.
     """
     title = (f"K = {runs_k} sets of N = {n_samples}, {basis} basis, "
              f"{'psa' if layout.name == 'psa' else 'width ' + str(layout.width)} rings")
@@ -108,7 +124,12 @@ def torus_rings_figure(rows, band, n_samples: int, runs_k: int, basis: str, layo
     fig, top, bottom = _panels(
         x, "ring centre |k| (integer wavenumbers)", _none_to_nan(r.radial_mean for r in rows),
         _none_to_nan(r.white_radial_mean for r in rows), _none_to_nan(r.white_radial_mean_sd for r in rows),
-        _none_to_nan(r.anisotropy_db for r in rows), _none_to_nan(r.white_anisotropy_db for r in rows), band, title)
+        _none_to_nan(r.anisotropy_db for r in rows), _none_to_nan(r.white_anisotropy_db for r in rows), band, title,
+        log)
+    silent = sum(r.no_power for r in rows)
+    if silent:
+        bottom.text(0.01, 0.03, f"{silent} ring{'s' if silent != 1 else ''} with power at round-off level: no "
+                    f"anisotropy (gaps)", transform=bottom.transAxes, fontsize=8, bbox=dict(fc="white", ec="0.6"))
     if dc_ring is not None:
         shown = lambda v, f: "none" if v is None else format(v, f)  # noqa: E731
         top.text(0.99, 0.03, f"ring {dc_ring.r_low:g} <= |k| < {dc_ring.r_high:g} (holds k = 0, P(0) = N):\n"
@@ -147,13 +168,18 @@ def periodogram_image(grid: np.ndarray, n_samples: int, runs_k: int, basis: str,
     return fig
 
 
-def sphere_rings_figure(rows, n_samples: int, runs_k: int, band_sets: int = 64, seed: int = 0):
+def sphere_rings_figure(rows, n_samples: int, runs_k: int, band_sets: int = 64, seed: int = 0, log: bool = False,
+                        per_mode: bool = False):
+    """Per degree: the radial mean, and the anisotropy (Haar, basis-independent; or ``per_mode``, the fixed harmonics')."""
     lmax = len(rows)
-    band = white_sphere_band(n_samples, runs_k, lmax, band_sets, seed)
+    band = white_sphere_band(n_samples, runs_k, lmax, band_sets, seed, per_mode)
     x = np.array([r.l for r in rows], dtype=float)
+    aniso = (r.per_mode_anisotropy_db if per_mode else r.anisotropy_db for r in rows)
+    white = (r.white_per_mode_anisotropy_db if per_mode else r.white_anisotropy_db for r in rows)
+    which = "per mode of the z-axis harmonics (depends on the basis)" if per_mode else "Haar, basis-independent"
     fig, top, bottom = _panels(
         x, "degree l", [r.radial_mean for r in rows], [r.white_radial_mean for r in rows],
-        [r.white_radial_mean_sd for r in rows], _none_to_nan(r.anisotropy_db for r in rows),
-        [r.white_anisotropy_db for r in rows], band, f"K = {runs_k} sets of N = {n_samples} on the sphere, per degree")
+        [r.white_radial_mean_sd for r in rows], _none_to_nan(aniso), _none_to_nan(white), band,
+        f"K = {runs_k} sets of N = {n_samples} on the sphere, per degree; anisotropy {which}", log)
     fig.tight_layout()
     return fig

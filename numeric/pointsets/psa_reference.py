@@ -125,6 +125,23 @@ def psa_units(n_used: int) -> dict[str, float]:
             "orientational_order": 1.0, "effective_nyquist": float(fnorm(n_used)), "oscillations": 1.0}
 
 
+def _spatial_raw(point_sets: list[np.ndarray], n_used: int) -> tuple[dict[str, float], bool]:
+    spatial = [stats.spatial_statistics(p, n_used) for p in point_sets]
+    return ({"global_min_distance": float(np.mean([s.mindist for s in spatial])),
+             "average_min_distance": float(np.mean([s.avgmindist for s in spatial])),
+             "orientational_order": float(np.mean([s.orientorder for s in spatial]))},
+            all(s.triangulation_unique for s in spatial))
+
+
+def _spectral_raw(rp: np.ndarray, n_used: int) -> dict[str, float]:
+    return {"effective_nyquist": stats.effective_nyquist(rp, n_used), "oscillations": stats.oscillations(rp, n_used)}
+
+
+def _in_psa_units(raw: dict[str, float], n_used: int) -> dict[str, float]:
+    unit = psa_units(n_used)
+    return {name: raw[name] * unit[name] for name in STATISTICS}
+
+
 def measure_statistics(point_sets: list[np.ndarray], n_used: int) -> tuple[dict[str, float], bool]:
     """psa's five statistics of K files averaged as ``psa --avg`` does, in psa's printed units.
 
@@ -133,35 +150,32 @@ def measure_statistics(point_sets: list[np.ndarray], n_used: int) -> tuple[dict[
     RDF) averaged first.  The flag says whether every file's Delaunay triangulation (and so
     its orientational order) is unique.
     """
-    spatial = [stats.spatial_statistics(p, n_used) for p in point_sets]
+    spatial, unique = _spatial_raw(point_sets, n_used)
     fine = np.stack([stats.fine_rdf(p, n_used) for p in point_sets])
     rp = stats.radial_power_from_rdf(fine, n_used).mean(axis=0)
-    unit = psa_units(n_used)
-    raw = {"global_min_distance": np.mean([s.mindist for s in spatial]),
-           "average_min_distance": np.mean([s.avgmindist for s in spatial]),
-           "orientational_order": np.mean([s.orientorder for s in spatial]),
-           "effective_nyquist": stats.effective_nyquist(rp, n_used),
-           "oscillations": stats.oscillations(rp, n_used)}
-    unique = all(s.triangulation_unique for s in spatial)
-    return {name: float(raw[name]) * unit[name] for name in STATISTICS}, unique
+    return _in_psa_units({**spatial, **_spectral_raw(rp, n_used)}, n_used), unique
 
 
 def simulate_statistics(sizes: list[int], replicas: int, seed: int = 0, progress=None) -> dict[str, Simulated]:
     """The five statistics of white noise: ``replicas`` runs of K uniform files of these sizes, psa's pipeline.
 
-    Streams (10, 4, min N, K, replica); ``progress()`` is called after each replica.
+    Streams (10, 4, min N, K, replica); ``progress()`` is called after each replica.  The
+    fine RDFs of every run go through the RDF-to-power matrix together, so it is built once.
     """
     n_used, runs_k = min(sizes), len(sizes)
-    values = {name: np.empty(replicas) for name in STATISTICS}
+    spatial, fine = [], []
     for replica in range(replicas):
         rng = stream(seed, 10, 4, n_used, runs_k, replica)
         sets = [stats.as_psa_points(rng.random((n, 2))) for n in sizes]
-        for name, value in measure_statistics(sets, n_used)[0].items():
-            values[name][replica] = value
+        spatial.append(_spatial_raw(sets, n_used)[0])
+        fine.extend(stats.fine_rdf(p, n_used) for p in sets)
         if progress is not None:
             progress()
+    rp = stats.radial_power_from_rdf(np.stack(fine), n_used).reshape(replicas, runs_k, -1).mean(axis=1)
+    rows = [_in_psa_units({**spatial[i], **_spectral_raw(rp[i], n_used)}, n_used) for i in range(replicas)]
     out = {}
-    for name, v in values.items():
+    for name in STATISTICS:
+        v = np.array([row[name] for row in rows])
         low, high = np.percentile(v, BAND_PERCENTILES)
         sd = float(v.std(ddof=1)) if replicas > 1 else math.nan
         out[name] = Simulated(float(v.mean()), sd, sd / math.sqrt(replicas), float(low), float(high), replicas, seed)

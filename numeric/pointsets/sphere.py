@@ -191,8 +191,8 @@ def _harmonic_sums(cos_theta: np.ndarray, azimuth: np.ndarray, lmax: int) -> np.
     return out
 
 
-def averaged_degree_periodogram(point_sets: np.ndarray, lmax: int) -> np.ndarray:
-    """The K-averaged periodogram (sum_j Y_lm(x_j))^2 / N of unit vectors (K, N, 3), per mode of ``degree_modes``.
+def degree_coefficients(point_sets: np.ndarray, lmax: int) -> np.ndarray:
+    """a_lm = sum_j Y_lm(x_j) / sqrt(N) of each set of unit vectors (K, N, 3): shape (K, modes of ``degree_modes``).
 
     All K sets go through the recurrence together (arrays of shape (K, chunk)), the points in
     chunks so memory stays bounded whatever K, N and lmax.
@@ -202,7 +202,12 @@ def averaged_degree_periodogram(point_sets: np.ndarray, lmax: int) -> np.ndarray
     sums = np.zeros((sets, len(degree_modes(lmax))))
     for start in range(0, n_samples, chunk):
         sums += _harmonic_sums(*_angles(point_sets[:, start:start + chunk]), lmax)
-    return (sums**2).mean(axis=0) / n_samples
+    return sums / np.sqrt(n_samples)
+
+
+def averaged_degree_periodogram(point_sets: np.ndarray, lmax: int) -> np.ndarray:
+    """The K-averaged periodogram (sum_j Y_lm(x_j))^2 / N of unit vectors (K, N, 3), per mode of ``degree_modes``."""
+    return (degree_coefficients(point_sets, lmax) ** 2).mean(axis=0)
 
 
 @cache
@@ -226,9 +231,20 @@ def degree_cross_moments(l: int) -> np.ndarray:
     return over_t * over_phi
 
 
+SUM_ROUNDING = 1e-14
+"""Relative rounding of a harmonic sum (the normalized recurrences to l = 64 and N additions, generously)."""
+
+
 @dataclass(frozen=True)
 class DegreeRow:
-    """Degree l's 2l+1 modes of a user's K point sets, next to exact white noise of the same N and K."""
+    """Degree l's 2l+1 modes of a user's K point sets, next to exact white noise of the same N and K.
+
+    ``anisotropy_db`` is basis-independent: the degree's 2l + 1 harmonics span one eigenspace
+    of the sphere's Laplacian, and ``haar_variance`` is the variance over m expected for a
+    Haar-random orthonormal basis of it (``eigenspaces.haar_band``), the same for any rotation
+    of the points.  ``ring_variance`` and ``per_mode_anisotropy_db`` are those of the real
+    harmonics as fixed by the z axis: they change when the points are rotated.
+    """
 
     l: int
     modes: int
@@ -237,15 +253,37 @@ class DegreeRow:
     white_radial_mean: float
     white_radial_mean_sd: float
     white_ring_variance: float
+    haar_variance: float = float("nan")
+    white_haar_variance: float = float("nan")
+    round_off: float = 0.0
+
+    @staticmethod
+    def _db(variance: float, mean: float) -> float | None:
+        if not (variance > 1e-24 * mean**2) or not np.isfinite(variance):
+            return None
+        return float(10 * np.log10(variance / mean**2))
+
+    @property
+    def no_power(self) -> bool:
+        """The degree's mean power is at round-off level (N (1e-14)^2 x 100): no anisotropy."""
+        return not self.radial_mean > self.round_off
 
     @property
     def anisotropy_db(self) -> float | None:
-        return None if not self.ring_variance > 1e-24 * self.radial_mean**2 else \
-            float(10 * np.log10(self.ring_variance / self.radial_mean**2))
+        return None if self.no_power else self._db(self.haar_variance, self.radial_mean)
 
     @property
     def white_anisotropy_db(self) -> float | None:
-        return float(10 * np.log10(self.white_ring_variance / self.white_radial_mean**2))
+        return self._db(self.white_haar_variance, self.white_radial_mean)
+
+    @property
+    def per_mode_anisotropy_db(self) -> float | None:
+        """The variance over the 2l + 1 real harmonics of the fixed z axis: depends on the basis (the points' rotation)."""
+        return None if self.no_power else self._db(self.ring_variance, self.radial_mean)
+
+    @property
+    def white_per_mode_anisotropy_db(self) -> float | None:
+        return self._db(self.white_ring_variance, self.white_radial_mean)
 
 
 @cache
@@ -256,29 +294,50 @@ def _degree_forms(n_samples: int):
             sp.lambdify(kappa, general_variance("real").subs(N, n_samples), modules="numpy"))
 
 
+def _degree_covariance(l: int, n_samples: int) -> np.ndarray:
+    """Cov(P_a, P_b) of one set over degree l's orders, from kappa_lm and E Y_la^2 Y_lb^2."""
+    c = degree_cross_moments(l)
+    pair, variance = _degree_forms(n_samples)
+    return np.where(np.eye(len(c), dtype=bool), variance(c), pair(c))
+
+
 def white_degree(l: int, n_samples: int, runs_k: int) -> tuple[float, float, float]:
     """Exact white noise on degree l: (E radial mean, SD of the radial mean, E unbiased variance over m).
 
     Cov of two modes from the general theorem with rho = 0 (orthogonal) and c = E Y_a^2 Y_b^2;
     a mode with itself is Var P = 2 - (3 - kappa_lm)/N.
     """
-    c = degree_cross_moments(l)
-    pair, variance = _degree_forms(n_samples)
-    cov = np.where(np.eye(len(c), dtype=bool), variance(c), pair(c)) / runs_k
-    means = np.full(len(c), exact_mean(n_samples))
-    return float(means.mean()), float(np.sqrt(cov.sum()) / len(c)), \
+    cov = _degree_covariance(l, n_samples) / runs_k
+    means = np.full(len(cov), exact_mean(n_samples))
+    return float(means.mean()), float(np.sqrt(cov.sum()) / len(cov)), \
         unbiased_variance_expectation(np.trace(cov), cov.sum(), means)
 
 
+def white_degree_haar(l: int, n_samples: int, runs_k: int) -> float:
+    """Exact white noise's Haar variance over degree l (one eigenspace of dimension 2l + 1)."""
+    from whitenoise_verify.numeric.pointsets.eigenspaces import white_haar_variance
+
+    second = _degree_covariance(l, n_samples) + exact_mean(n_samples) ** 2  # E P_a P_b of one set
+    return white_haar_variance(second, [np.arange(2 * l + 1)], runs_k)
+
+
 def measure_degrees(point_sets: np.ndarray, lmax: int) -> list[DegreeRow]:
+    """Per degree l = 1 .. lmax: radial mean, Haar (basis-independent) and per-mode variance, exact white noise beside."""
+    from whitenoise_verify.numeric.pointsets.eigenspaces import haar_band
+
     runs_k, n_samples, _ = point_sets.shape
-    p = averaged_degree_periodogram(point_sets, lmax)
+    a = degree_coefficients(point_sets, lmax)
+    p = (a**2).mean(axis=0)
+    floor = 100 * n_samples * SUM_ROUNDING**2
     rows, start = [], 0
     for l in range(1, lmax + 1):
-        values = p[start:start + 2 * l + 1]
+        modes = slice(start, start + 2 * l + 1)
         start += 2 * l + 1
+        values = p[modes]
+        _, haar = haar_band(a[:, modes], [np.arange(2 * l + 1)])
         rows.append(DegreeRow(l, 2 * l + 1, float(values.mean()), float(values.var(ddof=1)),
-                              *white_degree(l, n_samples, runs_k)))
+                              *white_degree(l, n_samples, runs_k), haar, white_degree_haar(l, n_samples, runs_k),
+                              floor))
     return rows
 
 

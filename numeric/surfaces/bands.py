@@ -32,6 +32,8 @@ from whitenoise_verify.derivations.general import (cross, general_covariance, ge
     general_variance, kappa, rho)
 
 from whitenoise_verify.numeric.surfaces.mesh import Eigenbasis, area_uniform, interpolate, one_blas_thread
+from whitenoise_verify.numeric.pointsets.eigenspaces import (DEGENERATE_GAP, eigenspaces, haar_band,
+    white_haar_variance)
 from whitenoise_verify.numeric.pointsets.rings import Ring, expected_unbiased_variance
 from whitenoise_verify.numeric.streams import stream
 
@@ -108,14 +110,19 @@ class Band:
         return f"{self.low:.4g} <= sqrt(lambda) < {self.low + self.width:.4g}" + ("" if self.complete else " (cut)")
 
 
-def bands(basis: Eigenbasis, width: float, next_frequency: float = math.inf) -> list[Band]:
-    """Non-empty bands floor(sqrt(lambda) / width) = b, in increasing frequency.
+def bands(basis: Eigenbasis, width: float, next_frequency: float = math.inf, gap: float = DEGENERATE_GAP) -> list[Band]:
+    """Non-empty bands floor(sqrt(lambda) / width) = b, in increasing frequency, whole eigenspaces in each.
 
     ``next_frequency``, sqrt of the first eigenvalue not in the basis, tells whether the
-    last band holds all its modes or was cut by the number of modes computed.
+    last band holds all its modes or was cut by the number of modes computed.  Each
+    eigenspace (eigenvalues within ``gap``, relative) goes to the band of its mean
+    frequency, so that no edge splits one.
     """
     width = check_band_width(width)
-    index = np.floor(basis.frequencies / width).astype(np.int64)
+    frequencies = basis.frequencies.copy()
+    for space in eigenspaces(basis.eigenvalues, gap):
+        frequencies[space] = frequencies[space].mean()
+    index = np.floor(frequencies / width).astype(np.int64)
     last = int(index.max())
     return [Band(float(b * width), width, np.flatnonzero(index == b),
                  complete=not (b == last and next_frequency < (b + 1) * width)) for b in np.unique(index)]
@@ -139,28 +146,46 @@ def periodogram_covariance(moments: np.ndarray, n_samples: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class BandReference:
-    """What white noise of N points, K sets, gives in a band, exactly."""
+    """What white noise of N points, K sets, gives in a band, exactly.
+
+    ``haar_variance`` is E of the band's variance expected over a Haar-random basis of each
+    eigenspace (``spaces``, positions within the band): the reference of the basis-independent
+    anisotropy; ``variance`` that of the fixed (canonical) basis's per-mode variance.
+    """
 
     band: Band
     mean: float
     mean_sd: float  # standard deviation of the radial mean
-    variance: float  # E of the unbiased variance over the band
+    variance: float  # E of the unbiased variance over the band, per mode of the fixed basis
     kappa: np.ndarray  # E f_i^4 of the band's modes
+    haar_variance: float = math.nan
+    spaces: tuple = ()
 
     @property
     def anisotropy_db(self) -> float:
+        """Basis-independent (Haar) when the eigenspaces are known, else the fixed basis's."""
+        variance = self.haar_variance if self.spaces else self.variance
+        return 10 * math.log10(variance / self.mean**2) if variance > 0 else -math.inf
+
+    @property
+    def per_mode_anisotropy_db(self) -> float:
         return 10 * math.log10(self.variance / self.mean**2) if self.variance > 0 else -math.inf
 
 
-def reference(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int) -> list[BandReference]:
+def reference(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int,
+              gap: float = DEGENERATE_GAP) -> list[BandReference]:
     moments = fourth_moments(basis)
+    mean = _closed_forms()[0]
     out = []
     for band in band_list:
-        cov = periodogram_covariance(moments[np.ix_(band.modes, band.modes)], n_samples) / runs_k
+        single = periodogram_covariance(moments[np.ix_(band.modes, band.modes)], n_samples)
+        cov = single / runs_k
         size = len(band.modes)
         variance = expected_unbiased_variance(cov) if size > 1 else math.nan
-        out.append(BandReference(band, _closed_forms()[0], math.sqrt(cov.sum()) / size, variance,
-                                 np.diag(moments)[band.modes].copy()))
+        spaces = tuple(eigenspaces(basis.eigenvalues[band.modes], gap))
+        haar = white_haar_variance(single + mean**2, list(spaces), runs_k)
+        out.append(BandReference(band, mean, math.sqrt(cov.sum()) / size, variance,
+                                 np.diag(moments)[band.modes].copy(), haar, spaces))
     return out
 
 
@@ -168,7 +193,12 @@ _CHUNK_VALUES = 1 << 22  # point x mode values per chunk: the interpolation hold
 
 
 def periodograms(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarray) -> np.ndarray:
-    """P_i = (sum_j f_i(x_j))^2 / N of each set: triangles (sets, N), barycentric (sets, N, 3) -> (sets, modes).
+    """P_i = (sum_j f_i(x_j))^2 / N of each set: triangles (sets, N), barycentric (sets, N, 3) -> (sets, modes)."""
+    return coefficients(basis, triangles, barycentric) ** 2
+
+
+def coefficients(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarray) -> np.ndarray:
+    """a_i = sum_j f_i(x_j) / sqrt(N) of each set (P_i = a_i^2): shape (sets, modes).
 
     The points are interpolated in chunks, so memory does not grow with sets x N.
     """
@@ -182,7 +212,7 @@ def periodograms(basis: Eigenbasis, triangles: np.ndarray, barycentric: np.ndarr
         owner = np.arange(start, stop) // n_samples
         first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])  # where each set's run begins
         sums[owner[first]] += np.add.reduceat(values, first, axis=0)
-    return sums**2 / n_samples
+    return sums / np.sqrt(n_samples)
 
 
 def _band_statistics(p: np.ndarray) -> np.ndarray:
@@ -195,18 +225,53 @@ def _band_statistics(p: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class BandMeasurement:
+    """A band's measurement: ``ring`` holds the radial mean and the band variance the anisotropy is made of.
+
+    With the sets' coefficients (``measure_bands(..., coefficients=a)``) that variance is the
+    Haar one, basis-independent (``basis_independent``), and the fixed basis's per-mode
+    variance is kept beside; without them it is the per-mode one.
+    """
+
     ring: Ring
     anisotropy_db_se: float
     reference: BandReference
+    per_mode_variance: float = math.nan
+    per_mode_anisotropy_db_se: float = math.nan
+    basis_independent: bool = False
+
+    @property
+    def per_mode_anisotropy_db(self) -> float:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(10 * np.log10(self.per_mode_variance / self.ring.mean**2))
 
 
-def measure_bands(p: np.ndarray, n_samples: int, band_list: list[Band],
-                  references: list[BandReference]) -> list[BandMeasurement]:
+ROUND_OFF = 1e-10
+"""A P1 eigenvector is accurate to about this (relative): a band whose mean power is below 100 N ROUND_OFF^2
+holds no power that can be told from zero, and has no anisotropy."""
+
+
+def _jackknife(values: np.ndarray) -> np.ndarray:
+    k = values.shape[-1]
+    return np.sqrt((k - 1) / k * ((values - values.mean(axis=-1, keepdims=True)) ** 2).sum(axis=-1))
+
+
+def _haar_statistics(a: np.ndarray, spaces) -> np.ndarray:
+    mean, variance = haar_band(a, list(spaces))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.array([mean, variance, 10 * np.log10(variance / mean**2)])
+
+
+def measure_bands(p: np.ndarray | None, n_samples: int, band_list: list[Band],
+                  references: list[BandReference], coefficients: np.ndarray | None = None) -> list[BandMeasurement]:
     """Radial mean and band variance of the K-averaged periodograms p (K, modes), jackknife SEs over K.
 
-    The jackknife (leave one set out) is a standard error for smooth functions of the
-    K sets' mean, which the band statistics of the average are; with K = 1 there is none.
+    Pass the sets' ``coefficients`` (K, modes) (``p`` may then be None) for the basis-independent
+    anisotropy: the band variance expected over a Haar-random basis of each eigenspace of the
+    references.  The jackknife (leave one set out) is a standard error for smooth functions
+    of the K sets' mean, which the band statistics of the average are; with K = 1 there is none.
     """
+    if p is None:
+        p = coefficients**2
     runs_k = p.shape[0]
     leave_one_out = (p.sum(axis=0)[None, :] - p) / (runs_k - 1) if runs_k > 1 else None
     out = []
@@ -214,11 +279,21 @@ def measure_bands(p: np.ndarray, n_samples: int, band_list: list[Band],
         stats = _band_statistics(p.mean(axis=0)[band.modes])
         se = np.full(3, np.nan)
         if leave_one_out is not None:
-            jack = _band_statistics(leave_one_out[:, band.modes])
-            se = np.sqrt((runs_k - 1) / runs_k * ((jack - jack.mean(axis=1, keepdims=True)) ** 2).sum(axis=1))
+            se = _jackknife(_band_statistics(leave_one_out[:, band.modes]))
+        per_mode_variance, per_mode_se = float(stats[1]), float(se[2])
+        haar = coefficients is not None and bool(ref.spaces)
+        if haar:
+            a = coefficients[:, band.modes]
+            stats = _haar_statistics(a, ref.spaces)
+            if runs_k > 1:
+                se = _jackknife(np.stack([_haar_statistics(np.delete(a, s, axis=0), ref.spaces)
+                                          for s in range(runs_k)], axis=1))
+        silent = not stats[0] > 100 * n_samples * ROUND_OFF**2
+        variance = math.nan if silent else float(stats[1])
         ring = Ring(band.label, len(band.modes), n_samples, runs_k, 1, float(stats[0]), float(se[0]),
-                    float(stats[1]), float(se[1]), ref.variance)
-        out.append(BandMeasurement(ring, float(se[2]), ref))
+                    variance, float(se[1]), ref.haar_variance if haar else ref.variance)
+        out.append(BandMeasurement(ring, math.nan if silent else float(se[2]), ref,
+                                   math.nan if silent else per_mode_variance, per_mode_se, haar))
     return out
 
 
@@ -234,14 +309,15 @@ _ENVELOPE_POINTS = 1 << 20  # points drawn per block of replicas (periodograms t
 
 
 def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int, replicas: int,
-                   seed: int = 0) -> np.ndarray:
+                   seed: int = 0, spaces: list | None = None) -> np.ndarray:
     """The 5% and 95% quantiles of white noise's radial mean and anisotropy (dB) per band, by Monte Carlo.
 
     ``replicas`` measurements of K sets of N area-uniform points each, in the same basis
     and bands; shape (bands, 2 statistics (radial mean, anisotropy dB), 2 quantiles).
     The exact reference gives the expectations; this gives the spread of one
-    measurement, which for a band of few modes is wide and skewed in dB.
-    Streams (12, 5, N, K, block).
+    measurement, which for a band of few modes is wide and skewed in dB.  With ``spaces``
+    (per band, its eigenspaces, as in ``BandReference.spaces``) the anisotropy is the
+    basis-independent (Haar) one.  Streams (12, 5, N, K, block).
     """
     per_block = max(1, _ENVELOPE_POINTS // (runs_k * n_samples))
     stats = []
@@ -249,8 +325,16 @@ def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, run
         size = min(per_block, replicas - start)
         rng = stream(seed, STREAM_TAG, 5, n_samples, runs_k, block)
         triangles, barycentric = area_uniform(basis.mesh, rng, size * runs_k * n_samples)
-        p = periodograms(basis, triangles.reshape(-1, n_samples), barycentric.reshape(-1, n_samples, 3))
-        averaged = p.reshape(size, runs_k, -1).mean(axis=1)
-        stats.append(np.stack([_band_statistics(averaged[:, b.modes])[[0, 2]] for b in band_list]))
+        a = coefficients(basis, triangles.reshape(-1, n_samples), barycentric.reshape(-1, n_samples, 3))
+        a = a.reshape(size, runs_k, -1)
+        averaged = (a**2).mean(axis=1)
+        per_band = []
+        for j, b in enumerate(band_list):
+            if spaces is None:
+                per_band.append(_band_statistics(averaged[:, b.modes])[[0, 2]])
+            else:
+                per_band.append(np.stack([_haar_statistics(a[r][:, b.modes], spaces[j])[[0, 2]]
+                                          for r in range(size)], axis=1))
+        stats.append(np.stack(per_band))
     values = np.concatenate(stats, axis=2)  # (bands, 2, replicas)
     return np.quantile(values, ENVELOPE, axis=2).transpose(1, 2, 0)
