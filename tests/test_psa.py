@@ -10,9 +10,11 @@ no psa to run.  Tolerances, and why:
 * radial power: 2e-5 relative, anisotropy: 5e-4 dB.  psa sums cosf/sinf of a float phase
   -2 pi (wx x + wy y), whose rounding (about 6e-8 of up to 2 pi 2 ftsize, i.e. 1e-4 rad
   at N = 9025) moves each term; we sum in double (finufft, eps 1e-12) over the same float
-  coordinates.  The worst seen over the recorded cases is in ``WORST`` below;
+  coordinates.  The worst over the recorded cases is 1.0e-5 relative (white-3600) and 1e-4 dB
+  (grid-225): one unit of psa's sixth printed digit, so the tolerances leave room for 2-5 units;
 * statistics: psa prints 3 decimals, so |ours - psa| <= 0.0005 plus 1e-6 for psa's float sums;
-* RDF values: 6 printed digits, so 5e-6 relative, plus 1e-6 for psa's float normalization.
+* RDF values: 6 printed digits, so one unit of the sixth digit, 1e-5 relative (psa's float and our double
+  round to different sides of a half unit now and then).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from whitenoise_verify.numeric.pointsets.psa_config import PsaConfig, atof, read
 from whitenoise_verify.numeric.pointsets.rings import RingLayout, psa_layout
 
 f32 = np.float32
-RP_RELATIVE, ANI_DB, STAT_ABS, RDF_RELATIVE = 2e-5, 5e-4, 0.0005 + 1e-6, 5e-6 + 1e-6
+RP_RELATIVE, ANI_DB, STAT_ABS, RDF_RELATIVE = 2e-5, 5e-4, 0.0005 + 1e-6, 1e-5
 
 
 def emulated_layout(n: np.ndarray, frange=10.0, fbinsize=0.5):
@@ -281,3 +283,111 @@ def test_config_changes_the_layout():
     assert (layout.grid_high + 1, layout.count, layout.single_width) == (ftsize[0], nbins[0], float(dx[0]))
     with pytest.raises(InvalidArgument, match="0 rings"):
         psa_layout(1, PsaConfig(fbinsize=f32(0.1)))
+
+
+# ---- the command's outputs with --stats ----
+
+def test_stats_json_has_each_statistic_with_its_white_reference(tmp_path, capsys):
+    from whitenoise_verify.numeric.pointsets.psa_config import rnorm
+    from whitenoise_verify.numeric.pointsets.psa_reference import nearest_neighbour_mean
+
+    code, out, _ = _run(capsys, "torus-rings", "--psa", "--stats", "--white-sets", "3", "--json",
+                        *psa_cases.write_case("white-225", tmp_path))
+    result = json.loads(out)
+    assert set(result["statistics"]) == set(STAT_LABELS.values())
+    for entry in result["statistics"].values():
+        assert entry["value"] is not None and entry["white"]["kind"] in ("exact", "simulated")
+    amd = result["statistics"]["average_min_distance"]["white"]
+    assert amd["kind"] == "exact" and amd["mean"] == pytest.approx(nearest_neighbour_mean(225) * float(rnorm(225)))
+    assert result["statistics"]["global_min_distance"]["white"]["replicas"] == 3
+    rdf = result["rdf"]
+    assert len(rdf) == result["rdf_layout"]["bins"] == 28
+    assert all(set(b) >= {"r", "value", "white_mean", "white_sd"} for b in rdf)
+    inside = [b for b in rdf if b["r_high"] <= 0.5]
+    assert inside and all(b["white_mean"] == pytest.approx(1.0, abs=1e-12) for b in inside)
+    assert rdf[-1]["r_high"] > 0.5 and rdf[-1]["white_mean"] < 1  # the torus clips the last annuli
+
+
+def test_stats_text_is_psas_table(tmp_path, capsys):
+    code, out, _ = _run(capsys, "torus-rings", "--psa", "--stats", "--white-sets", "2",
+                        *psa_cases.write_case("white-225", tmp_path))
+    recorded = psa_cases.recorded("white-225")["stdout_cgal"]
+    lines = out.splitlines()
+    at = lines.index(recorded[0])  # psa's header, verbatim
+    assert lines[at + 1] == recorded[1]  # and its row, digit for digit
+    assert lines[at + 2].startswith("white (mean)")
+
+
+def test_stats_csv_has_three_tables(tmp_path, capsys):
+    import csv
+    import io
+
+    code, out, _ = _run(capsys, "torus-rings", "--psa", "--stats", "--white-sets", "2", "--csv",
+                        *psa_cases.write_case("white-121", tmp_path))
+    rings, rest = out.split("\n# statistics\n")
+    statistics, rdf = rest.split("\n# rdf\n")
+    assert len(list(csv.DictReader(io.StringIO(rings)))) == 27
+    assert [row["statistic"] for row in csv.DictReader(io.StringIO(statistics))] == list(STAT_LABELS.values())
+    assert len(list(csv.DictReader(io.StringIO(rdf)))) == int(0.125 * 121)
+
+
+def test_log_plot_has_a_log_axis_and_gaps(tmp_path, capsys):
+    from whitenoise_verify.numeric.plots.rings import torus_rings_figure
+    from whitenoise_verify.numeric.pointsets.torus import SINGLE_ROUNDING, measure_layout
+
+    grid = np.stack(psa_cases.point_sets("grid-225")).astype(np.float32).astype(float)
+    layout = psa_layout(225)
+    rows, _ = measure_layout("complex", grid, layout, SINGLE_ROUNDING)  # read into floats, as psa reads them
+    figure = torus_rings_figure(rows, np.full((2, layout.count), np.nan), 225, 1, "complex", layout, log=True)
+    top, bottom = figure.axes[:2]
+    assert top.get_yscale() == "log" and any("round-off" in t.get_text() for t in bottom.texts)
+    code, _, _ = _run(capsys, "torus-rings", "--psa", "--plot", str(tmp_path / "rings"), "--log", "--band-sets", "10",
+                      *psa_cases.write_case("grid-225", tmp_path / "points"))
+    assert code == 0 and (tmp_path / "rings.png").exists() and (tmp_path / "rings.pdf").exists()
+
+
+BAD = [
+    ("torus-rings {f} --psa-config {d}/psa.cfg", "needs --psa"),
+    ("torus-rings {f} --white-sets 5", "add --stats"),
+    ("torus-rings {f} --log", "add --plot"),
+    ("torus-rings {f} --psa --psa-config {d}/missing.cfg", "cannot be read"),
+    ("torus-rings {f} --psa --psa-config {d}/bad.cfg", "not a finite number"),
+    ("torus-rings {f} --psa --psa-config {d}/tiny.cfg", "0 rings"),
+    ("torus-rings {f} --psa --stats --white-sets 1", "white-sets=1 must be an integer >= 2"),
+    ("torus-rings {f} --psa --psa-raw {d}/file.txt", "--psa-raw"),
+    ("sphere-rings {d}/sphere.txt --log", "add --plot"),
+]
+
+
+@pytest.mark.parametrize("argv,fragment", BAD, ids=[b[0] for b in BAD])
+def test_bad_psa_options_are_one_line(tmp_path, capsys, argv, fragment):
+    paths = psa_cases.write_case("white-121", tmp_path / "points")
+    (tmp_path / "psa.cfg").write_text("frange 5\n")
+    (tmp_path / "bad.cfg").write_text("frange 10\nfbinsize nan\n")
+    (tmp_path / "tiny.cfg").write_text("frange 1\nfbinsize 0.1\n")
+    (tmp_path / "file.txt").write_text("a file, not a directory\n")
+    (tmp_path / "sphere.txt").write_text("0 0 1\n1 0 0\n0 1 0\n")
+    before = sorted(tmp_path.rglob("*"))
+    words = [w for word in argv.split() for w in (paths if word == "{f}" else [word.replace("{d}", str(tmp_path))])]
+    code, out, err = _run(capsys, *words)
+    assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert sorted(tmp_path.rglob("*")) == before
+
+
+@pytest.mark.parametrize("rings", ["3", "40"])
+def test_a_regular_grid_read_in_double_has_no_anisotropy_where_it_has_no_power(tmp_path, capsys, rings):
+    """32 x 32 grid: off the lattice P is round-off (about 1e-31); the issue saw 8.0 dB and -3.2 dB there."""
+    side = 32
+    cells = np.stack(np.meshgrid(np.arange(side), np.arange(side), indexing="ij"), axis=-1).reshape(-1, 2)
+    path = tmp_path / "grid.txt"
+    path.write_text("".join(f"{x:.17g} {y:.17g}\n" for x, y in (cells + 0.5) / side))
+    code, out, _ = _run(capsys, "torus-rings", "--rings", rings, "--json", str(path))
+    result = json.loads(out)
+    lattice = [math.hypot(a, b) for a in range(-64, 65, 32) for b in range(-64, 65, 32) if (a, b) != (0, 0)]
+    for ring in result["rings"]:
+        holds_lattice = any(ring["r_low"] <= k < ring["r_high"] for k in lattice)  # P = N there, 0 elsewhere
+        assert ring["no_power"] == (not holds_lattice)
+        if ring["no_power"]:
+            assert ring["anisotropy_db"] is None and ring["radial_mean"] < ring["round_off"] < 1e-15
+        else:
+            assert ring["radial_mean"] > 1 and ring["anisotropy_db"] is not None

@@ -270,15 +270,16 @@ def _torus_text(result: dict) -> str:
     from whitenoise_verify.commands.psa_output import significant, stats_text
 
     sets = f"point set{'s' if result['K'] != 1 else ''}"
+    labels = [f"{r['r_low']:g} <= |k| < {r['r_high']:g}" for r in result["rings"]]
+    width = max([22] + [len(label) + 2 for label in labels])
     lines = [f"K = {result['K']} {sets} of N = {result['N']} ({_formats(result['files'])}) on the torus, "
              f"{result['basis']} basis; {_layout_words(result['layout'])}",
-             f"{'ring (integer |k|)':<22}{'vectors':>8}{'radial mean':>13}{'white':>9}{'(sd)':>9}"
+             f"{'ring (integer |k|)':<{width}}{'vectors':>8}{'radial mean':>13}{'white':>9}{'(sd)':>9}"
              f"{'anisotropy dB':>15}{'white dB':>10}"]
-    for r in result["rings"]:
-        ring = f"{r['r_low']:g} <= |k| < {r['r_high']:g}"
+    for ring, r in zip(labels, result["rings"]):
         sd = "" if r["white_radial_mean_sd"] is None else f"({significant(r['white_radial_mean_sd'], 3)})"
         mean = significant(r["radial_mean"]) + ("~0" if r["no_power"] else "")
-        lines.append(f"{ring:<22}{r['vectors']:>8}{mean:>13}{significant(r['white_radial_mean']):>9}{sd:>9}"
+        lines.append(f"{ring:<{width}}{r['vectors']:>8}{mean:>13}{significant(r['white_radial_mean']):>9}{sd:>9}"
                      f"{_shown(r['anisotropy_db'], '.3f', 15)}{_shown(r['white_anisotropy_db'], '.3f', 10)}")
     if any(r["no_power"] for r in result["rings"]):
         lines.append(ROUND_OFF_NOTE)
