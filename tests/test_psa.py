@@ -98,7 +98,12 @@ def test_single_precision_membership_differs_from_exact_edges_where_psa_does():
 # ---- psa's recorded output ----
 
 def _run(capsys, *argv):
-    code = main(list(argv))
+    """main(argv): exit code, stdout, stderr; a warning on the way is an error of the command."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code = main(list(argv))
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -119,9 +124,10 @@ def _ours(tmp_path, capsys, name, *extra):
 
 
 RING_CASES = [name for name in psa_cases.CASES if name != "white-9025"]
+SLOW_9025 = pytest.param("white-9025", marks=pytest.mark.slow)
 
 
-@pytest.mark.parametrize("name", RING_CASES + [pytest.param("white-9025", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("name", RING_CASES + [SLOW_9025])
 def test_rings_are_psas(tmp_path, capsys, name):
     result, raw = _ours(tmp_path, capsys, name)
     psa = psa_cases.recorded(name)
@@ -172,7 +178,7 @@ STAT_LABELS = {"G-MD": "global_min_distance", "A-MD": "average_min_distance", "B
                "E-Nyq.": "effective_nyquist", "Osci.": "oscillations"}
 
 
-@pytest.mark.parametrize("name", RING_CASES)
+@pytest.mark.parametrize("name", RING_CASES + [SLOW_9025])
 def test_statistics_and_rdf_are_psas(name):
     from whitenoise_verify.numeric.pointsets import psa_statistics as stats
     from whitenoise_verify.numeric.pointsets.psa_config import rdf_bins
@@ -391,3 +397,22 @@ def test_a_regular_grid_read_in_double_has_no_anisotropy_where_it_has_no_power(t
             assert ring["anisotropy_db"] is None and ring["radial_mean"] < ring["round_off"] < 1e-15
         else:
             assert ring["radial_mean"] > 1 and ring["anisotropy_db"] is not None
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_stats_of_tiny_sets_are_null_not_nan(tmp_path, capsys, n):
+    """N = 1 has no pair, N = 2 no triangle: those statistics are null (strict JSON), never NaN."""
+    paths = []
+    for i in range(2):
+        path = tmp_path / f"set-{i}.txt"
+        path.write_text(f"{n}\n" + "".join(f"{0.1 + 0.3 * j + 0.01 * i} {0.2 + 0.25 * j}\n" for j in range(n)))
+        paths.append(str(path))
+    code, out, err = _run(capsys, "torus-rings", "--psa", "--stats", "--white-sets", "2", "--json", *paths)
+    assert code == 0
+
+    def refuse(constant):
+        raise ValueError(constant)
+
+    result = json.loads(out, parse_constant=refuse)
+    assert (result["statistics"]["global_min_distance"]["value"] is None) == (n < 2)
+    assert (result["statistics"]["orientational_order"]["value"] is None) == (n < 3)

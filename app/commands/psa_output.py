@@ -74,6 +74,17 @@ def _finite(value):
     return value if isinstance(value, (int, float)) and math.isfinite(value) else None
 
 
+def _clean(value):
+    """JSON has no NaN or infinity: every non-finite number (N = 1 has no pair, N = 2 no triangle) becomes null."""
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    if isinstance(value, float):
+        return _finite(value)
+    return value
+
+
 def statistics_section(sets, n_used: int, psa_config, replicas: int, progress=None) -> dict:
     """``statistics`` and ``rdf`` of the JSON: psa's values, each with its white-noise reference."""
     from whitenoise_verify.numeric.pointsets import psa_reference as ref
@@ -101,7 +112,7 @@ def statistics_section(sets, n_used: int, psa_config, replicas: int, progress=No
     white_mean, white_sd = ref.white_rdf(nbins, float(dx), sizes)
     x = stats.to_x(np.arange(nbins), dx).astype(np.float64) if nbins else np.zeros(0)
     scale = float(rnorm(n_used))
-    return {
+    return _clean({
         "statistics": section,
         "statistics_note": (f"psa's statistics of the K files averaged as psa --avg; white: exact where a closed form "
                             f"exists, else {replicas} simulated runs of white noise with the same file sizes (seed 0), "
@@ -110,8 +121,8 @@ def statistics_section(sets, n_used: int, psa_config, replicas: int, progress=No
                        "rbinsize": psa_config.rbinsize, "r_normalized_scale": scale},
         "rdf": [{"r": float(x[i]), "r_high": float(x[i] + dx), "r_normalized": float(x[i]) * scale,
                  "value": float(measured[i]), "white_mean": float(white_mean[i]),
-                 "white_sd": _finite(float(white_sd[i]))} for i in range(nbins)],
-    }
+                 "white_sd": float(white_sd[i])} for i in range(nbins)],
+    })
 
 
 def significant(value, digits: int = 4) -> str:

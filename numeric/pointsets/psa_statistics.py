@@ -78,6 +78,8 @@ def pair_counts(points: np.ndarray, nbins: int, dx: np.float32) -> np.ndarray:
 def rdf_from_counts(counts: np.ndarray, n_points: int, dx: float) -> np.ndarray:
     """psa's normalization: count / (N (N-1)/2 * pi dx^2 (2i + 1)), the annulus's expected count."""
     i = np.arange(len(counts))
+    if n_points < 2:  # no pair: psa divides 0 by 0
+        return np.full(len(counts), np.nan)
     scale = (n_points * (n_points - 1) // 2) * np.pi * float(dx) ** 2
     return counts / (scale * (2 * i + 1))
 
