@@ -361,6 +361,7 @@ BAD = [
     ("torus-rings {f} --psa --psa-config {d}/tiny.cfg", "0 rings"),
     ("torus-rings {f} --psa --stats --white-sets 1", "white-sets=1 must be an integer >= 2"),
     ("torus-rings {f} --psa --psa-raw {d}/file.txt", "--psa-raw"),
+    ("torus-rings {f} --psa-raw {d}/raw", "needs --psa"),
     ("sphere-rings {d}/sphere.txt --log", "add --plot"),
 ]
 

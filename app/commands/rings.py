@@ -177,6 +177,8 @@ def _layout(args, n_samples: int, psa_config=None):
 def _check_torus_options(args) -> None:
     if args.white_sets is not None and not args.stats:
         raise InvalidArgument(f"--white-sets {args.white_sets} sets the simulations of --stats; add --stats")
+    if args.psa_raw is not None and not args.psa:
+        raise InvalidArgument(f"--psa-raw {args.psa_raw!r} writes psa's files of psa's rings and needs --psa")
 
 
 def _torus(args) -> int:
