@@ -417,3 +417,14 @@ def test_stats_of_tiny_sets_are_null_not_nan(tmp_path, capsys, n):
     result = json.loads(out, parse_constant=refuse)
     assert (result["statistics"]["global_min_distance"]["value"] is None) == (n < 2)
     assert (result["statistics"]["orientational_order"]["value"] is None) == (n < 3)
+
+
+def test_stats_without_scipy_is_exit_3(tmp_path, capsys, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "scipy", None)  # as if scipy were not installed
+    paths = psa_cases.write_case("white-121", tmp_path)
+    code, out, err = _run(capsys, "torus-rings", "--psa", "--stats", *paths)
+    assert code == 3 and "whitenoise-verify[psa]" in err and len(err.strip().splitlines()) == 1
+    code, out, _ = _run(capsys, "torus-rings", "--psa", "--json", *paths)  # the rings need no scipy
+    assert code == 0 and json.loads(out)["N"] == 121

@@ -85,6 +85,18 @@ def _clean(value):
     return value
 
 
+def require_scipy() -> None:
+    """--stats needs scipy (Delaunay, k-d trees, J0, the incomplete beta): without it, one line and exit 3."""
+    import importlib
+
+    from whitenoise_verify.io.exits import EnvironmentFailure
+
+    try:
+        importlib.import_module("scipy")
+    except ImportError:
+        raise EnvironmentFailure("torus-rings --stats needs scipy: pip install 'whitenoise-verify[psa]'") from None
+
+
 def statistics_section(sets, n_used: int, psa_config, replicas: int, progress=None) -> dict:
     """``statistics`` and ``rdf`` of the JSON: psa's values, each with its white-noise reference."""
     from whitenoise_verify.numeric.pointsets import psa_reference as ref

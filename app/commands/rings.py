@@ -187,6 +187,8 @@ def _torus(args) -> int:
         grid_radius, measure_layout)
 
     _check_torus_options(args)
+    if args.stats:
+        psa_output.require_scipy()  # before any file is read
     psa_config = psa_output.config(args)
     files, sets, n_samples, notes = psa_output.read_sets(args)
     stacked = psa_output.spectrum_sets(sets, n_samples)

@@ -18,6 +18,7 @@ Distances are binned in single precision as psa does (float coordinates, ``fabsf
 wrap ``x > .5f ? 1.f - x : x``, ``sqrtf``, ``(int)(d / dx)``), so every bin holds the same
 pairs as psa's; the rest is double precision following psa's formulas and its
 integration rule term by term.  The tests hold each against psa's own output.
+scipy (the ``psa`` extra) is imported where it is used, so reading psa's points needs none.
 """
 
 from __future__ import annotations
@@ -25,7 +26,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import j0
 
 from whitenoise_verify.numeric.pointsets.psa_config import f32
 
@@ -267,6 +267,8 @@ def _hankel_rows(n_used: int, rows: slice) -> np.ndarray:
     max(1/5, 4 u_i / sqrt N)), w_j the weights of psa's ``Integrate`` over the whole curve.
     psa uses cephes' single-precision j0f; this uses scipy's double-precision J0.
     """
+    from scipy.special import j0
+
     nbins = spectral_bins(n_used)
     dx_rdf, dx_rp = _spectral_steps(n_used)
     x = to_x(np.arange(nbins), dx_rdf).astype(np.float64)
