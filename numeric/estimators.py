@@ -2,8 +2,11 @@
 
 ``Moments`` holds, per column, the count, the mean and the sums of 2nd, 3rd and 4th
 central powers; two accumulators merge exactly by Pebay's (2008) formulas, so a long
-run is processed block by block in bounded memory.  Merging in a fixed block order
-makes the result independent of how blocks were grouped into chunks or workers.
+run is processed block by block in bounded memory.  ``CoMoments`` holds the mean
+vector and the matrix of summed cross products of deviations (Chan, Golub and LeVeque's
+pairwise update), what a linear combination of columns with any weights needs: its
+mean and its standard error.  Merging in a fixed block order makes the result
+independent of how blocks were grouped into chunks or workers.
 """
 
 from __future__ import annotations
@@ -59,6 +62,53 @@ class Moments:
         mu4 = self.m4 / n
         s2 = self.variance
         return np.sqrt(np.maximum(mu4 - (n - 3) / (n - 1) * s2 * s2, 0.0) / n)
+
+
+@dataclass(frozen=True)
+class CoMoments:
+    """Count, mean vector and co-moment matrix sum (x - mean)(x - mean)^T of the rows seen so far."""
+
+    count: int
+    mean: np.ndarray
+    comoment: np.ndarray
+
+    @classmethod
+    def of(cls, values: np.ndarray) -> "CoMoments":
+        """Co-moments of the rows of ``values`` (shape (n, columns)), by two passes.
+
+        The products are summed by numpy's pairwise sum, not by BLAS, whose blocking can
+        depend on its thread count: the result must be bitwise the same in every process.
+        """
+        values = np.asarray(values, dtype=np.float64)
+        mean = values.mean(axis=0)
+        d = values - mean
+        return cls(values.shape[0], mean, (d[:, :, None] * d[:, None, :]).sum(axis=0))
+
+    def merge(self, other: "CoMoments") -> "CoMoments":
+        na, nb = self.count, other.count
+        n = na + nb
+        delta = other.mean - self.mean
+        return CoMoments(n, self.mean + delta * (nb / n),
+                         self.comoment + other.comoment + np.outer(delta, delta) * (na * nb / n))
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """The unbiased sample covariance matrix of the columns."""
+        return self.comoment / (self.count - 1)
+
+    def combination(self, weights: np.ndarray) -> tuple[float, float]:
+        """Mean of sum_i w_i x_i over the rows, and its standard error sqrt(w' C w / n).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> m = CoMoments.of(np.array([[1.0, 2.0], [3.0, 2.0], [5.0, 5.0]]))
+        >>> [round(float(v), 6) for v in m.combination(np.array([1.0, -1.0]))]
+        [0.0, 0.57735]
+        """
+        w = np.asarray(weights, dtype=np.float64)
+        variance = float(w @ self.covariance @ w)
+        return float(w @ self.mean), float(np.sqrt(max(variance, 0.0) / self.count))
 
 
 def merge_all(parts: list[Moments]) -> Moments:

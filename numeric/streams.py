@@ -12,7 +12,11 @@ anisotropy band of ``torus-rings --plot``, (10, 1, N, tag) ``sphere-rings --gene
 tag 12, surfaces (issue 12): (12, 0, N, K) surface white-noise point sets (``surface-rings --generate``);
 (12, 1, N, block) and (12, 4, N, block) surface Monte Carlo blocks (modes, bands);
 (12, 2, vertices) the fixed vertex weights that choose the basis inside a mesh's degenerate eigenspaces;
-(12, 3, vertices) the start vector of the mesh eigen-solve; (12, 5, N, K, block) the white-noise envelope.
+(12, 3, vertices) the start vector of the mesh eigen-solve; (12, 5, N, K, block) the white-noise envelope;
+tag 13, targeted runs (issue 22, ``numeric.montecarlo.control_variates`` and ``targets``): (13, 0, N, block)
+pooled power-mean blocks, (13, 1, N, block) their pilot (which fits the control coefficients),
+(13, 2, N, block) the pilot that sizes a targeted run's point checks (those checks themselves use the
+campaign's (N, block)).
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ import warnings
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK
-from whitenoise_verify.commands import identity
+from whitenoise_verify.commands import identity, montecarlo_target
 from whitenoise_verify.commands.arguments import typed as _typed, whole_number as _whole_number
 
 DEFAULT_RUNS = 8000  # meets the README's goals (Var P to 1 % at N = 64) in well under a minute on 2 cores
@@ -68,6 +68,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                          "[dask] extra); results are bitwise those of a local run")
     mc.add_argument("--json", action="store_true", help="print every check as JSON")
     mc.add_argument("--verbose", action="store_true", help="print every check, not only the summary by group")
+    montecarlo_target.add_arguments(mc)
     return mc
 
 
@@ -100,7 +101,12 @@ def run(args) -> int:
     from whitenoise_verify.commands import montecarlo_report
     from whitenoise_verify.numeric.montecarlo.planning import plan_runs
 
+    problem = montecarlo_target.usage_problem(args)
+    if problem:
+        raise InvalidArgument(problem)
     workers = _local_workers(args.workers) if args.scheduler is None else 1
+    if getattr(args, "target", None):
+        return montecarlo_target.run(args, workers)
     runs = args.runs
     if runs is None and args.budget is not None:
         runs, note = plan_runs(args.budget, workers)

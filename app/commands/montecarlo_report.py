@@ -238,12 +238,69 @@ def as_json(result: CampaignResult) -> dict:
         "document_rejected_N_integer_omega": rejected_integer_N(result),
         "variance_resolution_N64": variance_resolution(result),
         "eq12_runs_to_reject_at_N1024": runs_to_reject(result, "eq12", 1024),
-        "checks": [
-            {"group": c.group, "label": c.label, "quantity": c.quantity, "basis": c.basis, "N": c.N,
-             "omega": c.omega, "where": c.where, "runs": c.runs, "exact": c.exact, "tested": c.tested,
-             "estimate": c.estimate, "se": c.se, "z": c.z, "p": c.p, "expect": c.expect, "rejected": c.rejected,
-             "ok": c.ok, "resolution": c.resolution(result.z_crit),
-             "runs_to_resolve": c.runs_to_resolve(result.z_crit), "outcome": outcome(c)}
-            for c in result.checks
-        ],
+        "checks": [check_json(c, result.z_crit) for c in result.checks],
     }
+
+
+def check_json(c: Check, z_crit: float) -> dict:
+    """One check as JSON: the same fields in the full campaign and in a targeted run."""
+    return {"group": c.group, "label": c.label, "quantity": c.quantity, "basis": c.basis, "N": c.N,
+            "omega": c.omega, "where": c.where, "runs": c.runs, "exact": c.exact, "tested": c.tested,
+            "estimate": c.estimate, "se": c.se, "z": c.z, "p": c.p, "expect": c.expect, "rejected": c.rejected,
+            "ok": c.ok, "resolution": c.resolution(z_crit), "runs_to_resolve": c.runs_to_resolve(z_crit),
+            "outcome": outcome(c)}
+
+
+# --- targeted runs (montecarlo --target) --------------------------------------------
+
+
+def _plan_json(sim) -> dict:
+    return {"kind": "pooled" if sim.pooled else "point", "N": sim.N, "bases": list(sim.bases),
+            "omegas": list(sim.omegas), "k": sim.k if sim.pooled else None,
+            "where": sim.label, "estimator": sim.estimator.label if sim.pooled else None,
+            "coefficients": ([float(c) for c in sim.coefficients] if sim.pooled else None),
+            "pilot_runs": sim.pilot_runs, "runs": sim.runs, "sized_by": list(sim.decides)}
+
+
+def target_json(result, cost: dict) -> dict:
+    """A targeted run: its targets and outcomes, the plan, what it cost, and every check as in the campaign."""
+    plan = result.plan
+    return {
+        "ok": result.ok, "seed": result.seed, "alpha": ALPHA, "z_crit": result.z_crit, "family": plan.family,
+        "targets": [{"target": t.text, "label": t.label, "N": t.N, "basis": t.basis, "quantity": t.quantity,
+                     "outcome": o, "places": ["pooled" if p.pooled else p.omega for p in plan.places[t]]}
+                    for t, (_, _, o) in zip(plan.targets, result.outcomes)],
+        "plan": [_plan_json(s) for s in plan.simulations],
+        "summary": group_summary(result),
+        "cost": {**cost, "predicted_cpu_s": plan.cpu_seconds,
+                 "pilot_cpu_s": sum(s.pilot_cpu for s in plan.simulations)},
+        "checks": [check_json(c, result.z_crit) for c in result.checks],
+    }
+
+
+def target_text(result, cost: dict, verbose: bool = False) -> str:
+    """One line per target (its outcome and the check that decided it); ``verbose``: every check."""
+    plan = result.plan
+    lines = [f"Targeted Monte Carlo run: seed {result.seed}, {len(result.checks)} checks, Holm-Bonferroni at "
+             f"family-wise error {ALPHA:g} (first critical |z| = {result.z_crit:.2f})."]
+    for t, (label, n, o) in zip(plan.targets, result.outcomes):
+        place = plan.decisive[t]
+        decided = [c for c in result.checks if c.N == n and c.label == label and c.basis == t.basis
+                   and c.omega == place.omega and (bool(c.where) == place.pooled)]
+        c = decided[0] if decided else None
+        at = c.where if c is not None and c.where else f"omega = {place.omega:g}"
+        lines.append(f"  {label} at N = {n}: {o}")
+        if c is not None:
+            lines.append(f"    {at}: exact {_g(c.exact)}, tested {_g(c.tested)}, estimate {c.estimate:.7g} "
+                         f"+- {c.se:.2g} ({c.runs} runs), z = {c.z:+.2f}, {_resolves(c, result.z_crit)}")
+    if verbose:
+        lines += ["", _HEADER] + [_row(c, result.z_crit) for c in result.checks]
+    controls = [c for c in result.checks if c.group == "control"]
+    bad = [c for c in result.checks if not c.ok]
+    lines.append(f"Controls: {sum(c.rejected for c in controls)} of {len(controls)} rejected; "
+                 + ("all checks as expected" if not bad else f"{len(bad)} NOT as expected: "
+                    + ", ".join(f"{c.label} ({c.basis}, N = {c.N})" for c in bad[:3])))
+    lines.append(f"Cost: {cost['cpu_s']:.1f} CPU-s ({cost['cpu_counted']}), {cost['wall_s']:.1f} s wall; "
+                 f"predicted {plan.cpu_seconds:.3g} CPU-s for the runs, after pilots of "
+                 f"{sum(s.pilot_cpu for s in plan.simulations):.3g} CPU-s")
+    return "\n".join(lines)

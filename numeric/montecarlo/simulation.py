@@ -39,8 +39,9 @@ def block_runs(n_samples: int) -> int:
     return max(1, min(1024, _BLOCK_VALUES // n_samples))
 
 
-def block_samples(seed: int, n_samples: int, block: int, size: int) -> np.ndarray:
-    return stream(seed, n_samples, block).random((size, n_samples))
+def block_samples(seed: int, n_samples: int, block: int, size: int, tag: tuple[int, ...] = ()) -> np.ndarray:
+    """The samples of one block: stream (N, block), or (*tag, N, block) for another purpose (a pilot)."""
+    return stream(seed, *tag, n_samples, block).random((size, n_samples))
 
 
 @cache
@@ -62,9 +63,9 @@ def _columns(basis: str, sums: np.ndarray, last: np.ndarray, n_samples: int) -> 
 
 
 def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, seed: int,
-                  block: int, size: int) -> dict[str, Moments]:
+                  block: int, size: int, tag: tuple[int, ...] = ()) -> dict[str, Moments]:
     """One block of runs reduced to moments of every column, for each basis."""
-    samples = block_samples(seed, n_samples, block, size)
+    samples = block_samples(seed, n_samples, block, size, tag)
     out = {}
     rows = _rows_per_chunk(n_samples, omegas.size, bytes_per_value=32)
     parts: dict[str, list[np.ndarray]] = {b: [] for b in bases}
@@ -85,9 +86,9 @@ def block_moments(bases: tuple[str, ...], n_samples: int, omegas: np.ndarray, se
     return out
 
 
-def _blocks_task(bases, n_samples, omegas, seed, blocks) -> tuple[int, list[dict[str, Moments]]]:
+def _blocks_task(bases, n_samples, omegas, seed, blocks, tag=()) -> tuple[int, list[dict[str, Moments]]]:
     """Runs done and each block's moments, for ``merge_streamed`` to fold one block at a time, in order."""
-    return sum(size for _, size in blocks), [block_moments(bases, n_samples, omegas, seed, b, size)
+    return sum(size for _, size in blocks), [block_moments(bases, n_samples, omegas, seed, b, size, tag)
                                              for b, size in blocks]
 
 
@@ -128,11 +129,13 @@ def merge_streamed(pool, calls, progress=None) -> dict[str, Moments]:
 
 
 def simulate(bases, n_samples: int, omegas, runs: int, seed: int = 0, workers: int = 1,
-             chunk_blocks: int = 4, progress=None, scheduler: str | None = None, pool=None) -> dict[str, Moments]:
+             chunk_blocks: int = 4, progress=None, scheduler: str | None = None, pool=None,
+             tag: tuple[int, ...] = ()) -> dict[str, Moments]:
     """Moments of the per-run columns for each basis, merged over all blocks in block order.
 
     ``pool``: an open executor (``numeric.montecarlo.cluster``) to share; otherwise one is opened for
     ``workers`` local processes or the Dask ``scheduler``.  The result does not depend on either.
+    ``tag``: a stream key prefix of another purpose (``numeric.streams``); () is the campaign's.
     """
     bases = tuple(validation.check_basis(b) for b in bases)
     n_samples = validation.check_samples_count(n_samples)
@@ -145,7 +148,7 @@ def simulate(bases, n_samples: int, omegas, runs: int, seed: int = 0, workers: i
         raise validation.InvalidArgument(f"runs={runs} must be at least 2 for a standard error")
     validation.check_memory(block_runs(n_samples) * n_samples * 8 * 3 + n_samples * omegas.size * 8 * 6,
                             f"one block of N={n_samples} samples at {omegas.size} frequencies")
-    calls = ((_blocks_task, (bases, n_samples, omegas, seed, group))
+    calls = ((_blocks_task, (bases, n_samples, omegas, seed, group, tag))
              for group in _grouped(block_plan(runs, block_runs(n_samples)), chunk_blocks))
     with _open(pool, workers, scheduler) as active:
         return merge_streamed(active, calls, progress)
