@@ -178,6 +178,21 @@ def test_control_variates_reduce_the_variance_and_stay_unbiased_for_any_fixed_co
     assert abs(r.variance - (means[1] - 1)) < 5 * r.variance_se
 
 
+def test_pooled_values_of_the_real_basis_are_uncorrelated_exactly():
+    """Why the batch-means error has no floor: Cov(P_j, P_l) = 0 at distinct half-integers (the general
+    theorem with E f_j f_l and E f_j^2 f_l^2 integrated exactly), and = Var P at j = l (the contrast)."""
+    from whitenoise_verify.derivations.general import cross, general_covariance, rho
+
+    x = sp.Symbol("x", real=True)
+    f = lambda j: sp.sqrt(2) * sp.cos(sp.pi * j * x)  # noqa: E731  (omega = j / 2)
+    e = lambda expr: sp.integrate(sp.expand(expr), (x, 0, 1))  # noqa: E731
+    for j, l in ((1, 2), (1, 3), (2, 4), (3, 6), (5, 7)):
+        assert e(f(j) * f(l)) == 0
+        assert sp.simplify(general_covariance().subs({rho: 0, cross: e(f(j) ** 2 * f(l) ** 2)})) == 0, (j, l)
+    same = general_covariance().subs({rho: 1, cross: e(f(3) ** 4)})
+    assert sp.simplify(same - derivations.at_half_integer_omega(derivations.power_variance("real"))) == 0
+
+
 def test_p_at_pooled_frequencies_is_invariant_under_the_antithetic_maps():
     """Why antithetic draws are not used: the maps that keep a run i.i.d. uniform (x -> x + s mod 1,
     x -> 1 - x) leave P unchanged at integer omega (complex), and x -> 1 - x leaves it unchanged at
@@ -314,7 +329,7 @@ def test_targeted_command_json_and_text():
     report = json.loads(done.stdout)
     assert [(t["target"], t["N"]) for t in report["targets"]] == [("eq12", 64), ("eq8", 64)]
     assert report["targets"][0]["outcome"] == "rejected (pooled)" and report["targets"][1]["outcome"] == "holds"
-    assert "plan: N = 64, pooled over omega = 1..1024" in done.stderr
+    assert "plan: N = 64, pooled over omega = 1..4096, control variates P, P^3, P^4" in done.stderr
     assert report["cost"]["cpu_s"] > 0 and report["versions"]
     text = _command("--target", "eq19", "--N", "64", "--verbose")
     assert text.returncode == 0 and "eq19 at N = 64: rejected (pooled)" in text.stdout

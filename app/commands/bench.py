@@ -102,6 +102,128 @@ def campaign_figures(workers: int = 2) -> list[str]:
             f"  Eq. 12 at N = 1024 would need about {runs_to_reject(result, 'eq12', 1024):.3g} pooled runs"]
 
 
+def _cpu_timed(fn, *args):
+    start = time.process_time()
+    value = fn(*args)
+    return value, time.process_time() - start
+
+
+def variance_reduction_ladder(claim: str, n_samples: int = 1024, measured_runs: int = 3000) -> list[str]:
+    """Runs and CPU-seconds that rejecting ``claim`` (a pooled Var P statement) at N would take, rung by rung.
+
+    Each rung adds one variance reduction: the campaign's pooled estimator (both bases from one transform,
+    delta method), one basis per transform, the known mean, the control variates P, P^3, P^4 (fitted on a
+    pilot), then more frequencies per run.  Per-run SDs and CPU per run are measured here (``measured_runs``
+    runs, serially); the runs are SAFETY ((z + margin) SD / gap)^2 at the targeted family's critical z.
+    """
+    import math
+
+    from whitenoise_verify.numeric.montecarlo import campaign
+    from whitenoise_verify.numeric.montecarlo import control_variates as cv
+    from whitenoise_verify.numeric.montecarlo import targets
+    from whitenoise_verify.numeric.montecarlo.pooled import simulate_pooled
+
+    target = targets.parse_target(claim, n_samples)
+    plan = targets.plan([target], seed=0)
+    exact, tested = targets._values(target, targets.Place(True))
+    gap, z = abs(exact - tested), plan.z_crit
+
+    def runs_for(sd: float) -> float:
+        return campaign.SAFETY * ((z + campaign.POWER_MARGIN) * sd / gap) ** 2
+
+    rows = []
+    pooled, cpu = _cpu_timed(simulate_pooled, n_samples, measured_runs, 7)
+    sd = pooled[target.basis].variance_se * math.sqrt(measured_runs)
+    campaign_k = 1024 if target.basis == "complex" else 2048  # the campaign pools 1..1024 and 1/2..1024
+    rows.append(("campaign's pooled check (both bases per transform, delta method)", campaign_k, sd,
+                 cpu / measured_runs))
+    means = cv.power_means(target.basis, n_samples)
+    for k in (campaign_k, cv.values_per_run(n_samples), 4 * cv.values_per_run(n_samples)):
+        pilot = cv.simulate_powers(target.basis, n_samples, 1000, 7, k, role=cv.PILOT)
+        main, cpu = _cpu_timed(cv.simulate_powers, target.basis, n_samples, measured_runs, 8, k)
+        ladder = cv.LADDER if k == campaign_k else (cv.DEFAULT,)
+        for e in ladder:
+            rows.append((("one basis per transform, " if k == campaign_k else "more frequencies per run, ") + e.label,
+                         k, cv.per_run_sd(main, e, means, cv.fit_coefficients(pilot, e)), cpu / main.count))
+    base = runs_for(rows[0][2]) * rows[0][3]
+    lines = [f"variance reduction, {claim} at N = {n_samples} (gap {gap:.3g}, family critical z {z:.2f} + margin "
+             f"{campaign.POWER_MARGIN:g}): runs and CPU-seconds to reject it, per rung (measured per-run SD and "
+             f"CPU, {measured_runs} runs each):",
+             f"  {'rung':<70} {'k':>6} {'SD/run':>9} {'runs':>9} {'ms/run':>7} {'CPU-s':>8} {'gain':>6}"]
+    for label, k, sd, per_run in rows:
+        runs = runs_for(sd)
+        lines.append(f"  {label:<70} {k:>6} {sd:9.3g} {runs:9.3g} {1e3 * per_run:7.3f} {runs * per_run:8.3g} "
+                     f"{base / (runs * per_run):6.0f}")
+    (sim,) = plan.simulations
+    lines.append(f"  the targeted run plans {sim.runs} runs (at least {targets.MIN_RUNS}) at k = {sim.k}: "
+                 f"about {sim.runs * sim.cpu_per_run:.3g} CPU-s after a {sim.pilot_runs}-run pilot")
+    return lines
+
+
+def pooling_scan(n_values=(8, 64, 1024), k_values=(256, 1024, 4096, 16384), runs: int = 1000) -> list[str]:
+    """k x Var(one run's estimate) of the default pooled estimator against k: constant while the k values of a
+    run add information as independent values would; a floor from their correlation would make it grow.
+    Beside it the CPU per value, which stops falling once the transform's modes, not the points, dominate."""
+    from whitenoise_verify.numeric.montecarlo import control_variates as cv
+
+    lines = [f"pooling more frequencies per run: k x Var(run) of Var P's estimate ({cv.DEFAULT.label}; "
+             f"{runs} runs x 4096 / k, at least {runs}: the per-run values are heavy-tailed at small k) "
+             f"and ns of CPU per value:"]
+    for basis in ("complex", "real"):
+        for n in n_values:
+            means, cells = cv.power_means(basis, n), []
+            for k in k_values:
+                many = runs * max(1, 4096 // k)
+                pilot = cv.simulate_powers(basis, n, many, 11, k, role=cv.PILOT)
+                main, cpu = _cpu_timed(cv.simulate_powers, basis, n, many, 12, k)
+                sd = cv.per_run_sd(main, cv.DEFAULT, means, cv.fit_coefficients(pilot, cv.DEFAULT))
+                cells.append(f"k={k}: {k * sd * sd:.3g} ({1e9 * cpu / many / k:.0f} ns)")
+            lines.append(f"  {basis:<7} N = {n:<5} " + ", ".join(cells))
+    return lines
+
+
+def _load() -> str:
+    with open("/proc/loadavg") as f:
+        return " ".join(f.read().split()[:3])
+
+
+def targeted_runs(claims=("eq12", "eq19"), n_samples: int = 1024, seeds=(0, 1, 2), workers: int = 2) -> list[str]:
+    """The whole command 'montecarlo --target CLAIM --N 1024', fresh processes: wall, CPU-seconds, load, outcome."""
+    import json
+    import resource
+
+    lines = [f"'montecarlo --target CLAIM --N {n_samples} --workers {workers}', a fresh process each (start-up "
+             f"included; CPU-s of the process and its workers; idle wall on {workers} cores is about CPU-s / "
+             f"{workers} for the parallel part, CPU-s at most):"]
+    for claim in claims:
+        for seed in seeds:
+            load = _load()
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            done = subprocess.run([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--target", claim,
+                                   "--N", str(n_samples), "--seed", str(seed), "--workers", str(workers), "--json"],
+                                  capture_output=True, text=True, check=False)
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            try:
+                report = json.loads(done.stdout)
+                what = report["targets"][0]["outcome"]
+                z = next(c["z"] for c in report["checks"] if c["group"] == "document")
+                runs = report["plan"][0]["runs"]
+            except (ValueError, KeyError, IndexError, StopIteration):
+                what, z, runs = f"FAILED (exit {done.returncode})", float("nan"), 0
+            lines.append(f"  {claim} seed {seed}: {what}, z = {z:+.1f}, {runs} runs; {wall:.1f} s wall, "
+                         f"{cpu:.1f} CPU-s (idle estimate {cpu / workers:.1f}-{cpu:.1f} s), load average {load}")
+    return lines
+
+
+def target_figures() -> list[str]:
+    """Issue 22's goals: eq12 and eq19 rejected at N = 1024 within 2 minutes, and what each reduction gained."""
+    return [*variance_reduction_ladder("eq12"), *variance_reduction_ladder("eq19"), *pooling_scan(),
+            *targeted_runs()]
+
+
 def huge_run_memory(seconds: float = 20.0, workers: int = 2) -> list[str]:
     """Peak RSS (main process and workers) of 'montecarlo --runs 1e9' over its first seconds, then SIGINT."""
     import os

@@ -132,9 +132,10 @@ def _finite(text: str) -> float:
 
 def run_bench(repeat: int) -> int:
     from whitenoise_verify.commands.bench import (campaign_figures, huge_run_memory, kernel_throughput,
-        surface_bench, symbolic_figures)
+        surface_bench, symbolic_figures, target_figures)
 
-    for figures in (kernel_throughput, campaign_figures, huge_run_memory, surface_bench, lambda: symbolic_figures(repeat)):
+    for figures in (kernel_throughput, campaign_figures, target_figures, huge_run_memory, surface_bench,
+                    lambda: symbolic_figures(repeat)):
         for line in figures():
             print(line, flush=True)
     return EXIT_OK

@@ -280,19 +280,17 @@ def target_json(result, cost: dict) -> dict:
 
 def target_text(result, cost: dict, verbose: bool = False) -> str:
     """One line per target (its outcome and the check that decided it); ``verbose``: every check."""
+    from whitenoise_verify.numeric.montecarlo.targets import deciding_check
+
     plan = result.plan
     lines = [f"Targeted Monte Carlo run: seed {result.seed}, {len(result.checks)} checks, Holm-Bonferroni at "
              f"family-wise error {ALPHA:g} (first critical |z| = {result.z_crit:.2f})."]
     for t, (label, n, o) in zip(plan.targets, result.outcomes):
-        place = plan.decisive[t]
-        decided = [c for c in result.checks if c.N == n and c.label == label and c.basis == t.basis
-                   and c.omega == place.omega and (bool(c.where) == place.pooled)]
-        c = decided[0] if decided else None
-        at = c.where if c is not None and c.where else f"omega = {place.omega:g}"
+        c = deciding_check(t, plan, result.checks)
         lines.append(f"  {label} at N = {n}: {o}")
-        if c is not None:
-            lines.append(f"    {at}: exact {_g(c.exact)}, tested {_g(c.tested)}, estimate {c.estimate:.7g} "
-                         f"+- {c.se:.2g} ({c.runs} runs), z = {c.z:+.2f}, {_resolves(c, result.z_crit)}")
+        lines.append(f"    {c.where or f'omega = {c.omega:g}'}: exact {_g(c.exact)}, tested {_g(c.tested)}, "
+                     f"estimate {c.estimate:.7g} +- {c.se:.2g} ({c.runs} runs), z = {c.z:+.2f}, "
+                     f"{_resolves(c, result.z_crit)}")
     if verbose:
         lines += ["", _HEADER] + [_row(c, result.z_crit) for c in result.checks]
     controls = [c for c in result.checks if c.group == "control"]

@@ -51,14 +51,17 @@ _BLOCK_VALUES = 1 << 21  # samples + values per block: a few MiB whatever N
 
 
 def values_per_run(n_samples: int) -> int:
-    """Pooled frequencies per run, k: about 4 N (a power of 2), from 1024 to 65536.
+    """Pooled frequencies per run, k: about 4 N (a power of 2), from 4096 to 65536.
 
-    The k values of a run cost one transform of 2k + 1 modes on N points; below k of
-    about 2-4 N the points dominate (more values are nearly free), above it each value
-    costs the same, so more values per run stop paying (measured: docs/montecarlo-targets.md).
+    The k values of a run cost one transform of 2k + 1 modes on N points, plus a fixed
+    cost per run; up to k of about 4 N (and 4096) that overhead and the points dominate,
+    so more values are nearly free; beyond it each value costs the same, so more values
+    per run stop paying, and beyond 65536 the transform leaves the cache and each value
+    costs more (measured by ``bench`` and at N = 65536: docs/montecarlo-targets.md).  The
+    values' correlation does not limit it: k times the variance of a run's estimate stays flat.
     """
     n_samples = validation.check_samples_count(n_samples)
-    return int(min(65536, max(1024, 4 << max(0, math.ceil(math.log2(n_samples))))))
+    return int(min(65536, max(4096, 4 << max(0, math.ceil(math.log2(n_samples))))))
 
 
 def frequencies(basis: str, k: int) -> np.ndarray:

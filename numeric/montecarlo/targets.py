@@ -220,10 +220,12 @@ def _family_size(targets, target_places, pooled_sims) -> int:
 
 
 def _run_pilot(sim: Simulation, seed: int) -> None:
+    """The pilot's runs, timed (the known means are derived first, so their SymPy time is not counted per run)."""
+    if sim.pooled:
+        sim.means = cv.power_means(sim.bases[0], sim.N)
     start = time.process_time()
     if sim.pooled:
         sim.pilot = cv.simulate_powers(sim.bases[0], sim.N, sim.pilot_runs, seed, sim.k, role=cv.PILOT)
-        sim.means = cv.power_means(sim.bases[0], sim.N)
         sim.coefficients = cv.fit_coefficients(sim.pilot, sim.estimator)
     else:
         moments = simulate(sim.bases, sim.N, np.array(sim.omegas), sim.pilot_runs, seed, tag=POINT_PILOT_TAG)
@@ -394,10 +396,21 @@ def _control_mean_checks(sim: Simulation, result: cv.ControlVariateResult) -> li
     return checks
 
 
-def outcome(t: Target, checks: list[Check]) -> str:
-    mine = [c for c in checks if c.N == t.N and c.basis == t.basis and c.quantity == t.quantity
+def target_checks(t: Target, checks) -> list[Check]:
+    """The checks of the target itself: the statement's (document group), or the closed form's."""
+    return [c for c in checks if c.N == t.N and c.basis == t.basis and c.quantity == t.quantity
             and c.group in (("document",) if t.claim_id else ("pooled", "exact"))
             and c.label == (t.claim_id or campaign.QUANTITIES[t.quantity][2])]
+
+
+def deciding_check(t: Target, p: Plan, checks) -> Check:
+    """The target's check at the place that sized it (where its control sits)."""
+    place = p.decisive[t]
+    return next(c for c in target_checks(t, checks) if c.omega == place.omega and bool(c.where) == place.pooled)
+
+
+def outcome(t: Target, checks: list[Check]) -> str:
+    mine = target_checks(t, checks)
     if not all(c.ok for c in mine):
         return "NOT as expected"
     if any(c.rejected for c in mine):
