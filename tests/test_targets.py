@@ -242,7 +242,8 @@ def test_plan_is_reproducible_and_sized_to_reject_with_the_margin():
     target = T.parse_target("eq12", 1024)
     first, second = T.plan([target], seed=3), T.plan([target], seed=3)
     (sim,) = first.simulations
-    assert sim.runs == second.simulations[0].runs and np.array_equal(sim.coefficients, second.simulations[0].coefficients)
+    again = second.simulations[0]
+    assert sim.runs == again.runs and np.array_equal(sim.coefficients, again.coefficients)
     sd = T._sd(sim, target, T.Place(True))
     gap = 1 / 1024
     assert (first.z_crit + 5) * sd / np.sqrt(sim.runs) <= gap  # resolvable on the pilot's own numbers

@@ -6,7 +6,7 @@ arcsine law of sqrt 2 cos), so every moment E[P^m] is the same at all of them, a
 it is derived exactly by the induction engine (``derivations.induction``): E[P] = 1,
 E[P^3] = 6 - 9/N + 4/N^2 (complex), ...  A run gives P at k of those frequencies by
 one finufft transform and is reduced to its power means A_m = mean over the k values
-of P^m, m = 1..M.  The estimators, all unbiased for i.i.d. runs:
+of P^m, m = 1..M.  The estimators (every one but the first exactly unbiased):
 
 - ``delta``: the campaign's, Var = mean A_2 - (mean A_1)^2, SE by the delta method
   (biased by -Var(A_1)/R);
@@ -196,7 +196,7 @@ def fit_coefficients(pilot: CoMoments, estimator: Estimator) -> np.ndarray:
     """Control coefficients c minimising Var(A_2 - sum c_m A_m) on the pilot (zeros but for fitted estimators).
 
     The columns are scaled to unit variance first: the raw powers' covariance matrix spans
-    many orders of magnitude (Var A_6 / Var A_1 is about 1e8).
+    orders of magnitude (Var A_4 / Var A_1 is about 4e4 for the complex basis, 5e5 for the real).
     """
     c = np.zeros(pilot.mean.size)
     if not estimator.fitted:
@@ -214,7 +214,7 @@ def weights(estimator: Estimator, means: np.ndarray, coefficients: np.ndarray, m
     """w such that the per-run value of E[P^2]'s estimate is w . (A_1..A_M) (plus a constant)."""
     w = np.zeros(means.size)
     w[1] = 1.0
-    if estimator is DELTA or estimator.name == "delta":
+    if estimator.name == "delta":
         w[0] = -2.0 * mean_a1  # the delta method's linearisation of mean A_2 - (mean A_1)^2
     elif estimator.name == "known mean":
         w[0] = -2.0 * means[0]

@@ -21,23 +21,24 @@ coefficients).  A false statement is sized so that its gap from the exact value 
 cheapest place, when there are several); a true one gets ``MIN_RUNS``, or, with
 ``resolution``, enough to resolve that relative deviation (absolute where the exact
 value is 0) on the pooled set, else where its exact value is largest; times
-``campaign.SAFETY`` for the pilot's own uncertainty, and at least ``MIN_RUNS``.  The run counts depend on the
-pilot's numbers only, never on timings, so a plan is reproducible; its cost in
-CPU-seconds (from the timed pilots) is compared with ``max_cost`` before anything else
-runs (``TooCostly``).
+``campaign.SAFETY`` for the pilot's own uncertainty, and at least ``MIN_RUNS``.  The run
+counts depend on the pilot's numbers only, never on timings, so a plan is reproducible;
+its cost in CPU-seconds (from the timed pilots) is compared with ``max_cost`` before
+anything else runs (``TooCostly``).
 
 The checks are those of the campaign (``campaign.Check``, the same JSON): each
 statement at each place with the exact form beside it, one control per target that
 must be rejected (the statement mirrored about the exact value, or for a true target
 the exact value moved by twice the resolution the plan expects), and the known means
-E[P^m] the pooled estimator's controls rest on.  They form one Holm-Bonferroni family at ``ALPHA``.
+E[P^m] the pooled estimator's controls rest on.  They form one Holm-Bonferroni family
+at the campaign's ``ALPHA``.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cache
 
 import numpy as np
@@ -47,7 +48,7 @@ from whitenoise_verify.numeric import validation
 from whitenoise_verify.numeric.exact import QUANTITIES as EXACT_QUANTITIES, exact_expression
 from whitenoise_verify.numeric.montecarlo import campaign, cluster
 from whitenoise_verify.numeric.montecarlo import control_variates as cv
-from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, Check, critical_z, holm
+from whitenoise_verify.numeric.montecarlo.campaign import Check, critical_z, holm
 from whitenoise_verify.numeric.montecarlo.simulation import result_from_moments, simulate
 
 POOLABLE = ("mean", "second_moment", "variance")
@@ -175,7 +176,8 @@ class Simulation:
     def label(self) -> str:
         if self.pooled:
             return f"N = {self.N}, {cv.where(self.bases[0], self.k)}, {self.estimator.label}"
-        return f"N = {self.N}, point checks ({', '.join(self.bases)}) at omega = {', '.join(f'{w:g}' for w in self.omegas)}"
+        at = ", ".join(f"{w:g}" for w in self.omegas)
+        return f"N = {self.N}, point checks ({', '.join(self.bases)}) at omega = {at}"
 
 
 def _pilot_runs(values_per_run: float) -> int:
@@ -273,10 +275,10 @@ def _simulations(target_places: dict, omegas) -> dict[tuple, Simulation]:
             sim = sims.setdefault(_sim_key(t, p), Simulation(False, t.N, ()))
             sim.bases = tuple(b for b in derivations.BASES if b in sim.bases or b == t.basis)
             sim.omegas = tuple(w for w in (omegas or campaign.OMEGAS) if w in sim.omegas or w == p.omega)
-    for sim in sims.values():
+    for key, sim in sims.items():
         if sim.pooled:
-            estimated = {t.quantity for t, ps in target_places.items()
-                         if _sim_key(t, Place(True)) == ("pooled", sim.N, sim.bases[0]) and any(p.pooled for p in ps)}
+            # E[P] alone needs no controls: its plain pooled mean (the known-mean estimator's A_1) decides it
+            estimated = {t.quantity for t, ps in target_places.items() if any(_sim_key(t, p) == key for p in ps)}
             sim.estimator = cv.KNOWN_MEAN if estimated == {"mean"} else cv.DEFAULT
             sim.pilot_runs = _pilot_runs(sim.N + 2 * sim.k)
         else:
@@ -311,8 +313,8 @@ def plan(targets: list[Target], seed: int = 0, omegas=None, resolution: float | 
             controls[t] = (f"{t.label} mirrored about the exact value", 2 * exact - tested)
             continue
         sim = sims[_sim_key(t, place)]
-        planned = z_crit * _sd(sim, t, place) / math.sqrt(sim.runs)  # the SE the runs are expected to give
-        controls[t] = (f"{t.label} moved by twice the planned resolution", exact + 2 * planned)
+        resolves = z_crit * _sd(sim, t, place) / math.sqrt(sim.runs)  # what the runs are expected to resolve
+        controls[t] = (f"{t.label} moved by twice the planned resolution", exact + 2 * resolves)
     return Plan(tuple(targets), target_places, tuple(sims.values()), decisive, controls, family, z_crit, seed)
 
 
