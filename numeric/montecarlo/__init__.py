@@ -5,7 +5,10 @@
 ``radial`` measures band radial means and anisotropies of K averaged periodograms;
 ``torus_vectors`` the torus at real frequency vectors; ``cluster`` says where blocks
 run (this process, a local pool, Dask); ``planning`` sizes a campaign from timed
-pilots; ``campaign`` holds the checks, the controls and Holm-Bonferroni.
+pilots; ``campaign`` holds the checks, the controls and Holm-Bonferroni;
+``control_variates`` pools E[P^2] and Var P with control variates of exactly known mean,
+and ``targets`` plans and runs only the checks that decide one statement at one N
+(``montecarlo --target``).
 """
 
 from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, CampaignResult, Check, holm, run_campaign
