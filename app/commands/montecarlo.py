@@ -8,7 +8,7 @@ import warnings
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK
-from whitenoise_verify.commands import identity
+from whitenoise_verify.commands import identity, montecarlo_target
 from whitenoise_verify.commands.arguments import typed as _typed, whole_number as _whole_number
 
 DEFAULT_RUNS = 8000  # meets the README's goals (Var P to 1 % at N = 64) in well under a minute on 2 cores
@@ -70,6 +70,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     mc.add_argument("--verbose", action="store_true", help="print every check, not only the summary by group")
     mc.add_argument("--wide", action="store_true",
                     help="one line per check and sentence, however long (default: within 100 columns)")
+    montecarlo_target.add_arguments(mc)
     return mc
 
 
@@ -102,7 +103,12 @@ def run(args) -> int:
     from whitenoise_verify.commands import montecarlo_report
     from whitenoise_verify.numeric.montecarlo.planning import plan_runs
 
+    problem = montecarlo_target.usage_problem(args)
+    if problem:
+        raise InvalidArgument(problem)
     workers = _local_workers(args.workers) if args.scheduler is None else 1
+    if getattr(args, "target", None):
+        return montecarlo_target.run(args, workers)
     runs = args.runs
     if runs is None and args.budget is not None:
         runs, note = plan_runs(args.budget, workers)
