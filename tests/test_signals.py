@@ -24,10 +24,10 @@ latex.document = lambda: ("\\\\documentclass{article}\\\\begin{document}x\\\\end
 SLOW_RENAME = """
 import whitenoise_verify.io.files as files
 publish = files._publish
-def slow_publish(temporary, path):
+def slow_publish(temporary, path, *rest):
     open(os.environ["MARKER"], "w").write(temporary)
     time.sleep(30)
-    publish(temporary, path)
+    publish(temporary, path, *rest)
 files._publish = slow_publish
 """
 RUN = """

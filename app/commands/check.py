@@ -260,8 +260,8 @@ def _file_table(outcomes: list[Outcome]) -> str:
 def run_file(args) -> int:
     path = Path(args.statement)
     entries = read_claims(path)
-    if args.junit_xml:
-        _check_writable(Path(args.junit_xml))
+    if args.junit_xml is not None:
+        _check_writable(args.junit_xml)
     # Read every statement first: a usage error stops the run before anything is checked.
     claims = []
     for e in entries:
@@ -277,7 +277,7 @@ def run_file(args) -> int:
         outcomes = [replace(o, expected=o.current()) for o in outcomes]
         record(path, entries, outcomes)
     differ = [o for o in outcomes if o.changes()]
-    if args.junit_xml:
+    if args.junit_xml is not None:
         from whitenoise_verify.commands.check_files import junit_xml
 
         write_atomic(Path(args.junit_xml), junit_xml(path, outcomes))
@@ -295,9 +295,21 @@ def run_file(args) -> int:
     return EXIT_DIFFERS if differ else EXIT_OK
 
 
-def _check_writable(path: Path) -> None:
-    if not path.parent.is_dir():
-        raise OutputError(f"--junit-xml {str(path)!r}: directory {str(path.parent)!r} does not exist")
+def _check_writable(path: str) -> None:
+    """Before any claim is checked: a name that can be written (``io.files.check_target``) in a directory that exists."""
+    from whitenoise_verify.io import check_target
+    from whitenoise_verify.io.files import IN_PLACE
+
+    if not path:
+        raise OutputError("--junit-xml '' is empty: give a file name, e.g. --junit-xml report.xml")
+    if path in IN_PLACE:
+        return
+    try:
+        target, _ = check_target(path)
+    except OutputError as error:
+        raise OutputError(f"--junit-xml {error}") from None
+    if not target.parent.is_dir():
+        raise OutputError(f"--junit-xml {str(path)!r}: directory {str(target.parent)!r} does not exist")
 
 
 def _is_file(statement: str) -> bool:
@@ -310,7 +322,7 @@ def run(args) -> int:
             raise InvalidArgument("--montecarlo, --torus and --latex apply to one statement; "
                                   "in a file each claim says its own basis and torus")
         return run_file(args)
-    if args.junit_xml or args.record:
+    if args.junit_xml is not None or args.record:
         raise InvalidArgument("--junit-xml and --record need a FILE.toml of claims")
     if args.montecarlo:
         _check_montecarlo_arguments(args)

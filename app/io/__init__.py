@@ -7,10 +7,10 @@ files, the command line writes everything else) without one importing the other.
 from whitenoise_verify.io.exits import (EXIT_BROKEN_PIPE, EXIT_DIFFERS, EXIT_ENVIRONMENT, EXIT_INTERNAL,
     EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED, EXIT_USAGE, EnvironmentFailure, Terminated, run_command,
     sigterm_raises)
-from whitenoise_verify.io.files import OutputError, output_directory, save_figure_atomic, write_atomic
+from whitenoise_verify.io.files import OutputError, check_target, output_directory, save_figure_atomic, write_atomic
 
 __all__ = [
     "EXIT_BROKEN_PIPE", "EXIT_DIFFERS", "EXIT_ENVIRONMENT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK",
-    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "output_directory",
+    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "check_target", "output_directory",
     "run_command", "save_figure_atomic", "sigterm_raises", "write_atomic",
 ]

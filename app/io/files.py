@@ -3,11 +3,25 @@
 An interrupted or failing write (Ctrl-C, SIGTERM through ``exits.sigterm_raises``,
 a full disk) removes its temporary file, and an error names the file that was
 asked for, never the hidden temporary.
+
+What is replaced is respected (``check_target``):
+
+- a symbolic link is followed: its target is written, atomically, by a temporary file
+  beside the *target*, and the link stays a link (a chain of links, or a dangling
+  link, is followed to the file it names);
+- an existing file keeps its permission bits (a 0600 file stays 0600); a new file gets
+  0666 minus the umask;
+- ``/dev/stdout``, ``/dev/stderr`` and ``/dev/null`` are written in place (naming them
+  means the stream), not atomically;
+- every other device node, FIFO, socket or directory is refused (``OutputError``, exit
+  2) before anything is written: renaming a file over it would replace the node.
 """
 
 from __future__ import annotations
 
 import os
+import stat
+import sys
 import tempfile
 from pathlib import Path
 
@@ -38,11 +52,42 @@ def output_directory(path: str, option: str = "-o") -> Path:
     return directory
 
 
-def _publish(temporary: str, path: Path) -> None:
-    """Give the finished temporary file ordinary permissions and rename it into place."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(temporary, 0o666 & ~umask)
+IN_PLACE = ("/dev/stdout", "/dev/stderr", "/dev/null")
+"""Paths written in place rather than replaced: naming them means the stream."""
+
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+          (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISSOCK, "a socket"))
+
+
+def check_target(path: Path | str) -> tuple[Path, int | None]:
+    """Where a write to ``path`` lands (a symlink's target) and the mode it keeps (None: a new file).
+
+    Raises OutputError for an empty path and for anything but a regular file or a new name:
+    a directory, a device node, a FIFO or a socket (``IN_PLACE`` paths are not checked here).
+    """
+    if not str(path):
+        raise OutputError("the output path '' is empty: give a file name")
+    real = Path(os.path.realpath(path))
+    try:
+        info = os.stat(real)
+    except FileNotFoundError:
+        return real, None
+    except OSError as error:
+        raise OSError(error.errno, error.strerror, str(path)) from None
+    if stat.S_ISREG(info.st_mode):
+        return real, stat.S_IMODE(info.st_mode)
+    kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
+    raise OutputError(f"{str(path)!r} is {kind}: only regular files are written (atomically), and "
+                      f"/dev/stdout, /dev/stderr, /dev/null in place")
+
+
+def _publish(temporary: str, path: Path, mode: int | None = None) -> None:
+    """Give the finished temporary file its permissions (the replaced file's, else ordinary ones), rename it in."""
+    if mode is None:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
+    os.chmod(temporary, mode)
     os.replace(temporary, path)
 
 
@@ -52,13 +97,14 @@ def _discard(temporary: str | None) -> None:
 
 
 def _atomic(path: Path, write, suffix: str) -> Path:
-    """Let ``write`` fill a temporary file beside ``path``, then rename it in: never half a file."""
+    """Let ``write`` fill a temporary file beside ``path`` (its target), then rename it in: never half a file."""
+    target, mode = check_target(path)
     temporary = None
     try:
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+        handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
         os.close(handle)
         write(temporary)
-        _publish(temporary, path)
+        _publish(temporary, target, mode)
     except OSError as error:
         _discard(temporary)
         # Name the file asked for: the hidden temporary is gone and means nothing to the user.
@@ -70,9 +116,20 @@ def _atomic(path: Path, write, suffix: str) -> Path:
 
 
 def write_atomic(path: Path, data: bytes | str) -> Path:
-    """Write ``data`` to ``path`` atomically."""
+    """Write ``data`` to ``path`` atomically (``IN_PLACE`` streams directly); returns ``path``."""
     payload = data.encode() if isinstance(data, str) else data
-    return _atomic(path, lambda temporary: Path(temporary).write_bytes(payload), ".part")
+    if str(path) in IN_PLACE:
+        # The process's own streams, not a new open of the name: reopening /dev/stdout when it is a
+        # redirected file would truncate it and write over what was printed before.
+        stream = {"/dev/stdout": sys.stdout, "/dev/stderr": sys.stderr}.get(str(path))
+        if stream is None:
+            Path(path).write_bytes(payload)
+        else:
+            stream.flush()
+            stream.buffer.write(payload)
+            stream.buffer.flush()
+        return Path(path)
+    return _atomic(Path(path), lambda temporary: Path(temporary).write_bytes(payload), ".part")
 
 
 def save_figure_atomic(figure, path: Path) -> Path:
