@@ -136,3 +136,55 @@ def test_head_reads_its_bytes_and_nothing_is_said(tmp_path):
     done = subprocess.run(f'"{sys.executable}" "{script}" symbolic --json | head -c 10', shell=True,
                           capture_output=True)
     assert done.stdout == b'{\n  "versions"'[:10] and done.stderr == b""
+
+
+# --- SIGTERM with workers, --help/--version into a closed pipe, a closed stdout ------------------------------
+
+def _children(pid: int) -> list[int]:
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as f:
+            return [int(c) for c in f.read().split()]
+    except FileNotFoundError:
+        return []
+
+
+def test_sigterm_to_montecarlo_with_workers_is_143_terminated_not_sigint():
+    process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
+                                "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while len(_children(process.pid)) < 2:
+            assert time.monotonic() < deadline and process.poll() is None, "the workers never started"
+            time.sleep(0.1)
+        time.sleep(0.5)  # blocks in flight
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=20)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 143
+    assert stderr.strip().splitlines()[-1] == "whitenoise-verify: terminated (SIGTERM); temporary files removed"
+    assert "SIGINT" not in stderr and "Traceback" not in stderr
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["--version"], ["check", "--help"], ["surface-rings", "--help"]])
+def test_help_and_version_into_a_closed_pipe_are_141(argv):
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader is gone before anything is written
+    try:
+        done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], stdout=write_end,
+                              stderr=subprocess.PIPE, timeout=60)
+    finally:
+        os.close(write_end)
+    assert done.returncode == 141 and done.stderr == b""
+
+
+@pytest.mark.parametrize("argv", [["--version"], ["torus", "0.3", "0.3"], ["symbolic", "--json"]])
+def test_a_closed_stdout_is_one_line_and_exit_3_never_a_traceback(argv):
+    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], stdout=subprocess.DEVNULL,
+                          stderr=subprocess.PIPE, text=True, timeout=60, close_fds=True,
+                          preexec_fn=lambda: os.close(1))
+    assert done.returncode == 3
+    assert done.stderr.strip().splitlines() == [
+        "whitenoise-verify: error: standard output is closed (>&-): nothing can be printed; redirect it, "
+        "e.g. >/dev/null, to discard it"]

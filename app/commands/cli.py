@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import sys
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import exits
@@ -33,6 +34,11 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # argparse's default prints the whole usage
         raise UsageError(message)
+
+    def _print_message(self, message: str, file=None) -> None:
+        # argparse swallows OSError here, so --help into a closed pipe would exit 0: let it through (141)
+        if message:
+            (file or sys.stderr).write(message)
 
 
 def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -> int:

@@ -108,12 +108,35 @@ def _missing_module(error: ModuleNotFoundError, own_packages: tuple[str, ...]) -
     return bool(top) and top not in own_packages
 
 
+def _stdout_closed() -> bool:
+    """Started with stdout closed (``>&-``): Python then sets sys.stdout to None."""
+    if sys.stdout is None:
+        return True
+    try:
+        os.fstat(sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError) as error:  # a test's capture has no file number: not closed
+        return isinstance(error, OSError)
+    return False
+
+
+def _ended(body: Callable[[], int]) -> int:
+    """``body``'s code; argparse's --help and --version end with SystemExit, which becomes their code."""
+    try:
+        return body()
+    except SystemExit as ending:
+        return ending.code if isinstance(ending.code, int) else EXIT_USAGE
+
+
 def run_command(body: Callable[[], int], prog: str, usage_errors: tuple[type[BaseException], ...],
                 own_packages: tuple[str, ...] = ()) -> int:
     """Run ``body`` and return its exit code, turning every way it can end into one of the codes above."""
+    if _stdout_closed():
+        _say(prog, "error: standard output is closed (>&-): nothing can be printed; redirect it, "
+                   "e.g. >/dev/null, to discard it")
+        return EXIT_ENVIRONMENT
     with sigterm_raises():
         try:
-            code = body()
+            code = _ended(body)
             sys.stdout.flush()  # a closed pipe shows up here, not in the interpreter's exit
             return code
         except BrokenPipeError:

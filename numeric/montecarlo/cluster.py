@@ -9,7 +9,8 @@ processes or a cluster, and memory does not grow with the number of blocks.
 Interrupts: worker processes ignore SIGINT (a Ctrl-C reaches the whole process
 group; only the main process should act on it) and die with the main process
 (PR_SET_PDEATHSIG on Linux); while a local pool is open a SIGTERM to the main
-process raises ``KeyboardInterrupt`` there too; either way the workers are
+process raises ``whitenoise_verify.io.exits.Terminated`` there (a KeyboardInterrupt, so
+the same cleanup runs, reported as SIGTERM, exit 143); either way the workers are
 terminated, not waited for, and no helper thread is left to join, so the command
 ends within a second or two.
 """
@@ -19,7 +20,6 @@ from __future__ import annotations
 import os
 import re
 import signal
-import threading
 import warnings
 from collections import deque
 from contextlib import contextmanager
@@ -176,16 +176,12 @@ class LocalPool:
             conn.close()
 
 
-def _raise_interrupt(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
 @contextmanager
 def local_pool(workers: int):
     """Worker processes that are terminated, not drained, when anything (an interrupt included) goes wrong."""
-    in_main = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt) if in_main else None
-    try:
+    from whitenoise_verify.io.exits import sigterm_raises
+
+    with sigterm_raises():  # SIGTERM stays SIGTERM (Terminated, exit 143), whoever called us
         pool = LocalPool(workers)
         try:
             yield pool
@@ -193,9 +189,6 @@ def local_pool(workers: int):
             pool.terminate()
             raise
         pool.close()
-    finally:
-        if in_main:
-            signal.signal(signal.SIGTERM, previous)
 
 
 class _DaskExecutor:
