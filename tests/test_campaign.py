@@ -37,7 +37,7 @@ def campaign():
     buffer = io.StringIO()
     with redirect_stdout(buffer):
         code = main(["montecarlo", "--json", "--seed", "0"])
-    return code, json.loads(buffer.getvalue())
+    return code, json.loads(buffer.getvalue(), parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
 
 
 def test_default_campaign_passes(campaign):

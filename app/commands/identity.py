@@ -38,4 +38,8 @@ def stamped(payload, key: str = "claims") -> dict:
 
 
 def dumps(payload, key: str = "claims", **options) -> str:
-    return json.dumps(stamped(payload, key), **options)
+    """Strict JSON: a NaN or an infinity is a bug (``ValueError``, exit 4), never printed as ``NaN``.
+
+    Undefined values are ``null`` where they are made, with a reason beside them.
+    """
+    return json.dumps(stamped(payload, key), allow_nan=False, **options)

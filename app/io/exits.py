@@ -113,9 +113,13 @@ def _stdout_closed() -> bool:
     if sys.stdout is None:
         return True
     try:
-        os.fstat(sys.stdout.fileno())
-    except (OSError, ValueError, AttributeError) as error:  # a test's capture has no file number: not closed
-        return isinstance(error, OSError)
+        descriptor = sys.stdout.fileno()
+    except (OSError, ValueError, AttributeError):  # a test's capture, a StringIO: no file number, not closed
+        return False
+    try:
+        os.fstat(descriptor)
+    except OSError as error:
+        return error.errno == errno.EBADF
     return False
 
 

@@ -266,7 +266,9 @@ def white_degree(l: int, n_samples: int, runs_k: int) -> tuple[float, float, flo
     pair, variance = _degree_forms(n_samples)
     cov = np.where(np.eye(len(c), dtype=bool), variance(c), pair(c)) / runs_k
     means = np.full(len(c), exact_mean(n_samples))
-    return float(means.mean()), float(np.sqrt(cov.sum()) / len(c)), \
+    # cov.sum() is the variance of the sum over m: >= 0, and exactly 0 at N = 1 (sum_m Y_lm^2 = 2l + 1 at
+    # every point), where rounding can leave it at -1e-17: clipped, so the SD is 0, never NaN
+    return float(means.mean()), float(np.sqrt(max(cov.sum(), 0.0)) / len(c)), \
         unbiased_variance_expectation(np.trace(cov), cov.sum(), means)
 
 
