@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Callable
 
+import mpmath
 import sympy as sp
 
 from whitenoise_verify.derivations import identities, sets, zeros
@@ -124,12 +125,17 @@ class Verdict:
 # --- numbers for reasons -------------------------------------------------------------
 
 
-def _short(value: complex) -> str:
+def _digits6(x) -> str:
+    return f"{x:.6g}" if isinstance(x, float) else mpmath.nstr(x, 6)
+
+
+def _short(value) -> str:
+    """A complex value (or an mpmath one beyond float64's range) with 6 digits."""
     if value != value:  # NaN: the printed form is 0/0 there
         return "undefined (0/0)"
     if abs(value.imag) > 1e-12 * max(1.0, abs(value.real)):
-        return f"({value.real:.6g} {'+' if value.imag >= 0 else '-'} {abs(value.imag):.6g}j)"
-    return f"{value.real:.6g}"
+        return f"({_digits6(value.real)} {'+' if value.imag >= 0 else '-'} {_digits6(abs(value.imag))}j)"
+    return _digits6(value.real)
 
 
 def _evaluate(expr: sp.Expr, point: dict) -> complex | None:
@@ -141,8 +147,11 @@ def _evaluate(expr: sp.Expr, point: dict) -> complex | None:
     f = sp.lambdify((), e, modules=zeros._MODULES)
     try:
         return complex(f())
-    except (ZeroDivisionError, ValueError, OverflowError):
+    except (ZeroDivisionError, ValueError):
         return complex("nan")
+    except OverflowError:  # beyond float64 (exp(710)): the value at 30 digits, not "undefined"
+        value = sp.N(e, 30)
+        return complex("nan") if value.has(sp.nan, sp.zoo, sp.oo, -sp.oo) else mpmath.mpc(*value.as_real_imag())
 
 
 def witness(claim: Claim) -> str | None:

@@ -12,14 +12,23 @@ import math
 from whitenoise_verify.derivations.errors import InvalidArgument
 
 
+MAX_TEXT = 40  # characters of a bad value shown in a message (a 5000-digit number is not echoed whole)
+
+
+def shown(text: str) -> str:
+    return repr(text if len(text) <= MAX_TEXT else text[: MAX_TEXT - 3] + "...")
+
+
 def typed(name: str, convert, kind: str, check=None):
     """An argparse type: convert the text, then apply ``check`` (its InvalidArgument becomes the message)."""
 
     def parse(text: str):
         try:
+            if len(text) > 4 * MAX_TEXT:  # no count or size needs more; int() of 5000 digits raises anyway
+                raise ValueError(text)
             value = convert(text)
         except (ValueError, OverflowError):
-            raise argparse.ArgumentTypeError(f"{name}={text!r} is not {kind}") from None
+            raise argparse.ArgumentTypeError(f"{name}={shown(text)} is not {kind}") from None
         try:
             return check(value) if check else value
         except InvalidArgument as error:
@@ -39,16 +48,34 @@ def whole_number(text: str) -> int:
         return int(value)
 
 
-def at_least(name: str, low: int, high: int | None = None):
-    """A check: an integer from ``low`` (to ``high``, when given)."""
+def at_least(name: str, low: int, high: int | None = None, why: str = ""):
+    """A check: an integer from ``low`` (to ``high``, when given; ``why`` says why the bound is there)."""
 
     def check(value: int) -> int:
         if not value >= low or (high is not None and not value <= high):
-            raise InvalidArgument(f"{name}={value} must be an integer >= {low}" + (f" and <= {high}" if high else ""))
+            shown_value = value if abs(value) < 10**30 else f"{str(value)[:12]}... ({len(str(abs(value)))} digits)"
+            raise InvalidArgument(f"{name}={shown_value} must be an integer >= {low}" + (f" and <= {high}" if high else "")
+                                  + (f" ({why})" if why and high is not None and value > high else ""))
         return value
 
     return check
 
 
+def count(name: str, low: int, high: int, why: str = ""):
+    """An argparse type for a count: a whole number ('20000', '1e5') from ``low`` to ``high``, the bound said."""
+    return typed(name, whole_number, "an integer", at_least(name, low, high, why))
+
+
 def at_least_one(name: str):
     return at_least(name, 1)
+
+
+def bounded_number(name: str, low: float, high: float):
+    """An argparse type: a finite number from ``low`` to ``high`` (NaN, inf and 1e309 refused, with the bound)."""
+
+    def check(value: float) -> float:
+        if not (low <= value <= high):
+            raise InvalidArgument(f"{name}={value:g} must be a number from {low:g} to {high:g}")
+        return value
+
+    return typed(name, float, "a number", check)

@@ -22,9 +22,12 @@ from pathlib import Path
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, OutputError, write_atomic
 from whitenoise_verify.commands import identity
+from whitenoise_verify.commands.arguments import count, typed
 
 BASES = ("complex", "real", "cos-cos")
 MAX_CLAIMS = 200  # claims in one file: each takes up to a second or two
+TIME_LIMIT, TIME_LIMIT_MAX = 60.0, 3600.0  # seconds one statement may take to check (each claim of a file)
+MEMORY_LIMIT_GIB, MEMORY_LIMIT_GIB_MAX = 4.0, 64.0
 _ID = re.compile(r"[A-Za-z0-9_.\-]{1,80}")
 _CLAIM_KEYS = {"id", "statement", "basis", "torus", "latex", "precision", "expected_verdict", "expected_condition",
                "expected_set"}
@@ -45,12 +48,32 @@ def add_parser(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print everything as JSON")
     p.add_argument("--montecarlo", action="store_true",
                    help="also z-test the statement by seeded Monte Carlo inside and outside the set where it holds")
-    p.add_argument("--seed", type=int, default=0, help="seed of the Monte Carlo runs (default 0)")
-    p.add_argument("--runs", type=int, default=20000, help="Monte Carlo runs (default 20000)")
-    p.add_argument("--N", dest="n_samples", type=int, default=4, help="samples per Monte Carlo run (default 4)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the Monte Carlo runs (default 0)")
+    p.add_argument("--runs", type=count("runs", 100, 10**7), default=20000,
+                   help="Monte Carlo runs (default 20000, 100 to 1e7; runs x N at most 2e8)")
+    p.add_argument("--N", dest="n_samples", type=count("N", 1, 1024), default=4,
+                   help="samples per Monte Carlo run (default 4, at most 1024)")
     p.add_argument("--junit-xml", metavar="OUT", help="with a FILE.toml: write a JUnit XML report to OUT")
     p.add_argument("--record", action="store_true",
                    help="with a FILE.toml: write the current verdicts into it as the new expectations")
+    p.add_argument("--time-limit", metavar="SECONDS", type=_limit("time-limit", 1.0, TIME_LIMIT_MAX),
+                   default=TIME_LIMIT, help=f"wall-clock seconds the checker may spend on one statement (default "
+                   f"{TIME_LIMIT:g}, at most {TIME_LIMIT_MAX:g}); past it the run stops with exit 3")
+    p.add_argument("--memory-limit", metavar="GIB", type=_limit("memory-limit", 1.0, MEMORY_LIMIT_GIB_MAX),
+                   default=MEMORY_LIMIT_GIB, help=f"memory (GiB of address space) the checker may use (default "
+                   f"{MEMORY_LIMIT_GIB:g}, at most {MEMORY_LIMIT_GIB_MAX:g}); past it, exit 3")
+
+
+def _seed(text: str) -> int:
+    from whitenoise_verify.numeric.validation import check_seed
+
+    return typed("seed", int, "an integer", check_seed)(text)
+
+
+def _limit(name: str, low: float, high: float):
+    from whitenoise_verify.commands.arguments import bounded_number
+
+    return bounded_number(name, low, high)
 
 
 @dataclass
@@ -135,6 +158,22 @@ def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: fl
     return claim if precision is None else replace(claim, precision=precision)
 
 
+def decide_bounded(args, claim, text: str, spelling: str, basis: str, torus: bool,
+                   expected: dict | None = None) -> Outcome:
+    """``decide`` in a child process under ``--time-limit`` and ``--memory-limit`` (an overrun: exit 3)."""
+    from whitenoise_verify.io.bounded import call_bounded
+
+    limit_s = getattr(args, "time_limit", TIME_LIMIT)
+    limit_gib = getattr(args, "memory_limit", MEMORY_LIMIT_GIB)
+    return call_bounded(lambda: decide(claim, text, spelling, basis, torus, expected), limit_s,
+                        int(limit_gib * 2**30), f"checking {claim.id if claim.id != 'user' else 'the statement'} "
+                        f"{_short(text)}")
+
+
+def _short(text: str, width: int = 50) -> str:
+    return repr(text if len(text) <= width else text[: width - 3] + "...")
+
+
 def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: dict | None = None) -> Outcome:
     from whitenoise_verify.derivations.latex import latex
     from whitenoise_verify.derivations.statements import as_text
@@ -171,7 +210,8 @@ def _statement_text(outcome: Outcome) -> str:
 
 def run_statement(args) -> int:
     claim = claim_of(args.statement, args.basis, args.torus, precision=args.precision)
-    outcome = decide(claim, args.statement, _spelling(args.statement, args.latex), args.basis, args.torus)
+    outcome = decide_bounded(args, claim, args.statement, _spelling(args.statement, args.latex), args.basis,
+                             args.torus)
     code, tests = EXIT_OK, None
     if args.montecarlo:
         from whitenoise_verify.commands.check_montecarlo import montecarlo_tests
@@ -269,7 +309,7 @@ def run_file(args) -> int:
             claims.append(claim_of(e.statement, e.basis, e.torus, id=e.id, precision=e.precision))
         except InvalidArgument as error:
             raise InvalidArgument(f"{path}: claim {e.id!r}: {error}") from None
-    outcomes = [decide(c, e.statement, _spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
+    outcomes = [decide_bounded(args, c, e.statement, _spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
                 for c, e in zip(claims, entries)]
     if args.record:
         from whitenoise_verify.commands.check_files import record
@@ -329,11 +369,18 @@ def run(args) -> int:
     return run_statement(args)
 
 
+MONTECARLO_SAMPLES_MAX = 2 * 10**8  # runs x N of check --montecarlo: about ten minutes here (4e7 took 2 minutes)
+
+
 def _check_montecarlo_arguments(args) -> None:
     if not 1 <= args.n_samples <= 1024:
         raise InvalidArgument(f"N={args.n_samples} must be an integer from 1 to 1024")
     if not 100 <= args.runs <= 10**7:
         raise InvalidArgument(f"runs={args.runs} must be from 100 to 10000000")
+    if args.runs * args.n_samples > MONTECARLO_SAMPLES_MAX:
+        raise InvalidArgument(f"--runs {args.runs} x --N {args.n_samples} = {args.runs * args.n_samples:.3g} samples; "
+                              f"at most {MONTECARLO_SAMPLES_MAX:.0e} (about ten minutes), so at most "
+                              f"{MONTECARLO_SAMPLES_MAX // args.n_samples} runs at N = {args.n_samples}")
     if args.seed < 0:
         raise InvalidArgument(f"seed={args.seed} must be an integer >= 0")
 

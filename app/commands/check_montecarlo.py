@@ -83,10 +83,47 @@ def _points(outcome) -> list[float]:
     return sorted(set(inside + outside))
 
 
+ANNOUNCE_SECONDS = 10.0  # a run expected to take longer says so, with its estimate, before going on
+
+
+def _simulated(basis: str, n_samples: int, omegas, runs: int, seed: int):
+    """monte_carlo's result, with a progress bar (stderr) and, for a long run, its estimated time said first."""
+    import sys
+    import time
+
+    from tqdm import tqdm
+
+    from whitenoise_verify.numeric.montecarlo.cluster import cpu_count
+    from whitenoise_verify.numeric.montecarlo.simulation import result_from_moments, simulate
+
+    start, done, first, said = time.perf_counter(), [0], [], []
+
+    def progress(runs_done: int) -> None:
+        bar.update(runs_done)  # (a disabled bar, off a terminal, counts nothing)
+        done[0] += runs_done
+        now = time.perf_counter()
+        if not first:  # the rate is measured from the first result on, past the workers' start-up
+            first.append((now, done[0]))
+            return
+        (t0, d0), elapsed = first[0], now - first[0][0]
+        if not said and done[0] < runs and elapsed > 0.5:
+            estimate = now - start + (runs - done[0]) * elapsed / (done[0] - d0)
+            said.append(estimate)
+            if estimate > ANNOUNCE_SECONDS:
+                print(f"whitenoise-verify: --montecarlo with --runs {runs} at N = {n_samples}: about "
+                      f"{estimate:.0f} s in all (from the rate of the first {done[0]} runs)", file=sys.stderr,
+                      flush=True)
+
+    with tqdm(total=runs, unit="run", unit_scale=True, file=sys.stderr, desc="check --montecarlo", delay=1.0,
+              disable=None) as bar:
+        moments = simulate((basis,), n_samples, omegas, runs, seed, workers=min(2, cpu_count()),
+                           progress=progress)[basis]
+    return result_from_moments(basis, n_samples, omegas, runs, seed, moments)
+
+
 def montecarlo_tests(claim, outcome, basis: str, n_samples: int, runs: int, seed: int) -> Tests:
     import numpy as np
 
-    from whitenoise_verify.numeric import monte_carlo
     from whitenoise_verify.numeric.montecarlo.campaign import ALPHA, POWER_MARGIN, Check, holm
 
     if outcome.torus:
@@ -97,7 +134,7 @@ def montecarlo_tests(claim, outcome, basis: str, n_samples: int, runs: int, seed
     q, a, b = found
     field, label = _field(q)
     points = _points(outcome)
-    result = monte_carlo(basis, n_samples, np.array(points), runs=runs, seed=seed)
+    result = _simulated(basis, n_samples, np.array(points), runs, seed)
     z_crit = -NormalDist().inv_cdf(ALPHA / len(points) / 2)
     exact_q = claim.exact(q)
     checks = []

@@ -5,13 +5,14 @@ from __future__ import annotations
 from typing import Callable
 
 import sympy as sp
-from sympy.printing.str import StrPrinter
 
 from whitenoise_verify.derivations.claims.notation import A_r, E_P, E_P2, R_m, S_m, Var_P, difference, exact_forms
 from whitenoise_verify.derivations.induction import step_residual
 from whitenoise_verify.derivations.model import N, n, omega
 from whitenoise_verify.derivations.torus import omega1, omega2, torus_moments
 from whitenoise_verify.derivations.verdicts import PROBES, Claim
+from whitenoise_verify.derivations.statements.budget import check_statement
+from whitenoise_verify.derivations.statements.text import StatementPrinter, as_text  # noqa: F401 (re-exported)
 from whitenoise_verify.derivations.statements.vocabulary import (DELTA_R, DELTA_S, TORUS_BASIS_SYMBOLS, Context,
     statement_of)
 
@@ -40,34 +41,11 @@ def _exact_torus(expr: sp.Expr) -> sp.Expr:
     return e.replace(lambda f: isinstance(f, Var_P), lambda f: sp.expand(moments(f)[1] - moments(f)[0] ** 2))
 
 
-class StatementPrinter(StrPrinter):
-    """Plain text in the statement vocabulary: what ``check`` prints as the statement understood."""
-
-    def _print_Function(self, expr):
-        head = expr.func
-        if head == E_P:
-            return "E[P]"
-        if head == E_P2:
-            return "E[P^2]"
-        if head == Var_P:
-            return "Var[P]"
-        if head == A_r:
-            return f"A_{self._print(expr.args[1])}"
-        if head in (R_m, S_m):
-            return f"{'R' if head == R_m else 'S'}({self._print(expr.args[0])})"
-        return super()._print_Function(expr)
-
-
-def as_text(expr: sp.Basic) -> str:
-    if isinstance(expr, sp.Eq):
-        return f"{as_text(expr.lhs)} = {as_text(expr.rhs)}"
-    return StatementPrinter().doprint(expr).replace("**", "^")
-
-
 def user_claim(text: str, basis: str = "complex", torus: bool = False, id: str = "user") -> Claim:
     """The claim a user's statement makes: placeholders made exact by the suite's closed forms."""
     statement = statement_of(text, Context(basis, torus))
     exact = _exact_torus if torus else _exact_1d(basis)
+    check_statement(statement, exact, (omega1, omega2) if torus else (omega,), placeholders=(DELTA_R, DELTA_S))
     if torus:
         probes = TORUS_PROBES
     elif statement.has(n):  # a partial sum's length: probe it at a fixed count too

@@ -20,6 +20,7 @@ from whitenoise_verify.derivations.claims.notation import COMPLEX, REAL, A_r, E_
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.model import K, N, n, omega
 from whitenoise_verify.derivations.torus import omega1, omega2
+from whitenoise_verify.derivations.statements.budget import check_power
 from whitenoise_verify.derivations.statements.grammar import (MAX_NUMBER_DIGITS, check_bounds, parse_tree,
     suite_marks)
 
@@ -28,7 +29,6 @@ DELTA_R, DELTA_S = sp.Symbol("Delta_R"), sp.Symbol("Delta_S")
 TORUS_COMPLEX, TORUS_COS_COS = sp.Symbol("torus complex"), sp.Symbol("torus cos-cos")
 BASIS_SYMBOLS = {"complex": COMPLEX, "real": REAL}
 TORUS_BASIS_SYMBOLS = {"complex": TORUS_COMPLEX, "cos-cos": TORUS_COS_COS}
-MAX_POWER_BITS = 40_000  # a numeric power larger than this many bits is refused before SymPy computes it
 
 _SPELLINGS = {  # spelling -> canonical name
     "N": "N", "n": "n", "K": "K",
@@ -81,14 +81,8 @@ def _number(text: str) -> sp.Rational:
     return sp.Rational(value.numerator, value.denominator)
 
 
-def _bits(value: sp.Rational) -> int:
-    return max(abs(value.p).bit_length(), abs(value.q).bit_length(), 1)
-
-
 def _power(base: sp.Expr, exponent: sp.Expr) -> sp.Expr:
-    if base.is_Rational and exponent.is_Rational:
-        if abs(exponent) * _bits(base) > MAX_POWER_BITS:
-            raise InvalidArgument(f"the power {base}^{exponent} is too large to compute")
+    check_power(base, exponent)  # before SymPy computes 2^14000 or distributes (2 N)^(10^9)
     return sp.Pow(base, exponent)
 
 
