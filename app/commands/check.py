@@ -144,6 +144,9 @@ def _check_basis(basis: object) -> str:
 def _check_precision(precision: object) -> float | None:
     if precision is None:
         return None
+    if isinstance(precision, int) and not isinstance(precision, bool) and precision.bit_length() > 64:
+        raise InvalidArgument(f"precision, an integer of {len(str(precision))} digits, must be a positive number "
+                              f"below 1e18 (half a unit of the last digit)")
     if isinstance(precision, bool) or not isinstance(precision, (int, float)) or not 0 < precision < float("inf"):
         raise InvalidArgument(f"precision={precision!r} must be a positive number (half a unit of the last digit)")
     return float(precision)
@@ -264,18 +267,60 @@ def _claim_entry(entry: object, where: str, seen: set[str]) -> FileClaim:
     if not isinstance(torus, bool) or not isinstance(latex, bool):
         raise InvalidArgument(f"{where} ({id}): torus and latex must be true or false")
     expected = {k: entry[k] for k in ("expected_verdict", "expected_condition", "expected_set") if k in entry}
+    for key, value in expected.items():
+        _plain(value, f"{where} ({id}): {key}")
+    for key in ("expected_verdict", "expected_condition"):
+        if key in expected and not isinstance(expected[key], str):
+            raise InvalidArgument(f"{where} ({id}): {key} must be a string, not {type(expected[key]).__name__}")
+    if "expected_set" in expected and not isinstance(expected["expected_set"], list):
+        raise InvalidArgument(f"{where} ({id}): expected_set must be a list (of alternatives)")
+    if not isinstance(basis, str):
+        raise InvalidArgument(f"{where} ({id}): basis must be a string, not {type(basis).__name__}")
     return FileClaim(id, statement, basis, torus, latex, entry.get("precision"), expected)
 
 
+MAX_CLAIMS_BYTES = 1 << 20  # 200 claims of 1000-character statements and their expectations fit in a quarter
+MAX_VALUE_DEPTH = 8  # lists and tables nested in an expectation (expected_set is 3 deep)
+
+
+def _plain(value: object, where: str, depth: int = 0) -> None:
+    """An expectation is JSON-like data: strings, booleans, small numbers, lists, tables (no dates, no depth)."""
+    if depth > MAX_VALUE_DEPTH:
+        raise InvalidArgument(f"{where}: nested deeper than {MAX_VALUE_DEPTH}")
+    if isinstance(value, bool) or isinstance(value, str):
+        return
+    if isinstance(value, int):
+        if value.bit_length() > 63:
+            raise InvalidArgument(f"{where}: an integer of {len(str(abs(value)))} digits (at most 18 here)")
+        return
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise InvalidArgument(f"{where}: {value!r} is not a finite number")
+        return
+    if isinstance(value, list):
+        for item in value:
+            _plain(item, where, depth + 1)
+        return
+    if isinstance(value, dict):
+        for item in value.values():
+            _plain(item, where, depth + 1)
+        return
+    raise InvalidArgument(f"{where}: a {type(value).__name__} ({str(value)[:40]}) is not allowed here; use strings, "
+                          f"numbers, true/false, lists and tables")
+
+
 def read_claims(path: Path) -> list[FileClaim]:
+    from whitenoise_verify.io.inputs import read_regular
+
+    raw = read_regular(path, "claims file", MAX_CLAIMS_BYTES, InvalidArgument)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InvalidArgument(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise InvalidArgument(f"{path}: cannot be read ({error})") from None
+        data = tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as error:
+        raise InvalidArgument(f"{path}: byte {error.start} is not UTF-8: not a TOML file of claims") from None
     except tomllib.TOMLDecodeError as error:
         raise InvalidArgument(f"{path}: not valid TOML ({error})") from None
+    except RecursionError:
+        raise InvalidArgument(f"{path}: arrays or tables nested too deeply to be claims") from None
     entries = data.get("claim")
     if set(data) - {"claim"} or not isinstance(entries, list) or not entries:
         raise InvalidArgument(f"{path}: expected one or more [[claim]] tables and nothing else")
