@@ -252,6 +252,13 @@ class _Text:
         return True
 
 
+LF = b"\n"
+
+
+class _LongLine(Exception):
+    """A line longer than MAX_LINE_BYTES: no point file has one."""
+
+
 def _chunks(handle, size: int):
     """(whole lines, the number of the first) about ``size`` bytes at a time; CR-only line ends are read as LF."""
     line, carry, cr_only = 1, b"", None
@@ -263,10 +270,12 @@ def _chunks(handle, size: int):
         data = carry + (raw.replace(b"\r", b"\n") if cr_only else raw)
         if not data:
             return
-        end = len(data) if eof else data.rfind(b"\n") + 1
-        if end == 0:  # no line end yet: one line longer than a chunk
-            if len(data) > MAX_LINE_BYTES:
-                raise ValueError(f"line {line} is longer than {MAX_LINE_BYTES} bytes")
+        end = data.rfind(b"\n") + 1
+        if len(data) - end > MAX_LINE_BYTES:  # an unfinished line already longer than any point's
+            raise _LongLine(f"line {line + data.count(LF, 0, end)} is longer than {MAX_LINE_BYTES} bytes")
+        if eof:
+            end = len(data)
+        elif end == 0:  # no line end yet: one line longer than a chunk
             carry = data
             continue
         chunk, carry = data[:end], data[end:]
@@ -312,7 +321,7 @@ def _read_text(path: str, handle, size: int, columns: int) -> tuple[str, np.ndar
                 if not state.fast(chunk, first_line):
                     state.slow(_decoded(path, chunk, offset), first_line)
                 offset += len(chunk)
-        except ValueError as error:  # an over-long line
+        except _LongLine as error:
             raise InvalidArgument(f"{path}: {error}: not a text file of points") from None
     return _assembled(state)
 
