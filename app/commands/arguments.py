@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
+from fractions import Fraction
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 
@@ -68,6 +70,28 @@ def count(name: str, low: int, high: int, why: str = ""):
 
 def at_least_one(name: str):
     return at_least(name, 1)
+
+
+# The bounds of every count and size argument, in one place (docs/limits.md lists them with their reasons).
+MAX_POINTS_PER_SET = 10**7  # --N of generated sets: 1e7 points is 160-240 MiB as an array
+MAX_SETS = 10**4  # --K of generated sets: one file each
+MAX_RINGS = 10**6  # --rings, and rings x --ring-width (the grid's 1 GiB check refuses beyond |k| of about 2300)
+MAX_MODES = 1000  # surface-rings --modes: 200 modes of a 20000-vertex mesh take 8-25 s here
+MAX_ENVELOPE = 10**5  # surface-rings --envelope replicas (and at most 2e8 points in all)
+MAX_CHECK_RUNS = 2 * 10**6  # surface-rings --check runs: 80000 take 6 s here, 2e6 about 2.5 minutes
+MAX_BAND_WIDTH = 1e9
+MIN_BAND_WIDTH = 1e-9  # and at most 1e6 bands over the modes' range, checked after the eigen-solve
+
+_DECIMAL = re.compile(r"[0-9]{1,12}(?:\.[0-9]{0,12})?|\.[0-9]{1,12}")
+
+
+def ratio(text: str) -> Fraction:
+    """'2', '2.5' or '3/2': a ring width read exactly, ASCII digits only (no '1e309', no '²')."""
+    top, slash, bottom = text.partition("/")
+    if not _DECIMAL.fullmatch(top) or (slash and not re.fullmatch(r"[0-9]{1,12}", bottom)):
+        raise ValueError(text)
+    value = Fraction(top) / (Fraction(bottom) if slash else 1)
+    return value
 
 
 def bounded_number(name: str, low: float, high: float):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from whitenoise_verify.derivations.errors import InvalidArgument
@@ -32,6 +33,13 @@ class UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # A negative number is a value, not an option: `torus -1e5 0.3` (argparse before 3.13 knows
+        # only -5 and -.5 as numbers, so -1e5 would be an unknown option)
+        self._negative_number_matcher = re.compile(
+            r"^-(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)$", re.IGNORECASE)
+
     def error(self, message: str) -> None:  # argparse's default prints the whole usage
         raise UsageError(message)
 

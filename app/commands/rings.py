@@ -18,7 +18,8 @@ import sys
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io.exits import EXIT_OK
 from whitenoise_verify.commands import identity
-from whitenoise_verify.commands.arguments import at_least as _at_least, typed, whole_number
+from whitenoise_verify.commands.arguments import (MAX_RINGS, at_least as _at_least, count, ratio, shown, typed,
+    whole_number)
 
 
 def _parsed(name: str, convert, check=None):
@@ -52,6 +53,7 @@ def _common(p: argparse.ArgumentParser, what: str, default_n: int) -> None:
                    help="white-noise simulations behind the anisotropy band of --plot (default 64)")
     p.add_argument("--generate", metavar="DIR",
                    help=f"instead, write white-noise {what} to DIR (no files may be given)")
+    # N and K of generated sets: bounded together by the memory they need (checked before anything is made)
     p.add_argument("--N", dest="n_samples", type=_parsed("N", _count, _at_least("N", 1)),
                    help=f"points per generated set (default {default_n})")
     p.add_argument("--K", dest="sets", type=_parsed("K", _count, _at_least("K", 1)),
@@ -70,8 +72,9 @@ def add_parser(subparsers) -> None:
                             "ring 0 (with --generate: write psa's format)")
     torus.add_argument("--ring-width", metavar="W",
                        help="ring width in integer wavenumbers (default 1; e.g. 2, 2.5, 3/2)")
-    torus.add_argument("--rings", type=_parsed("rings", _count, _at_least("rings", 1)),
-                       help="number of rings from |k| = 1 (default 8); the grid they need must fit in 1 GiB")
+    torus.add_argument("--rings", type=count("rings", 1, MAX_RINGS),
+                       help=f"number of rings from |k| = 1 (default 8, at most {MAX_RINGS}); the grid they need must "
+                            f"fit in 1 GiB")
     torus.add_argument("--wrap", action="store_true", help="take coordinates modulo 1 instead of refusing them")
     _common(torus, "point sets on the torus", GENERATED_N)
     sphere = subparsers.add_parser(
@@ -101,6 +104,8 @@ def run(args) -> int:
                               f"--generate DIR; with point files, N and K come from the files")
     if not args.files:
         raise InvalidArgument(f"{args.command} needs point files, or --generate DIR")
+    if args.command != "sphere-rings" and not args.psa:
+        _layout(args, 1)  # the rings' bounds, before any file is read
     return _sphere(args) if args.command == "sphere-rings" else _torus(args)
 
 
@@ -152,7 +157,15 @@ def _layout(args, n_samples: int):
         if args.ring_width is not None or args.rings is not None:
             raise InvalidArgument("--psa sets psa's rings; it cannot be combined with --ring-width or --rings")
         return psa_layout(n_samples)
-    return width_layout(args.ring_width or "1", 8 if args.rings is None else args.rings)
+    text, rings = args.ring_width or "1", 8 if args.rings is None else args.rings
+    try:
+        width = ratio(text.removeprefix("-"))  # ASCII digits only: no '1e309', no superscripts
+    except ValueError:
+        raise InvalidArgument(f"ring width {shown(text)} is not a number (e.g. 1, 2.5, 3/2)") from None
+    if width * rings > MAX_RINGS:  # the outer ring, before any grid is planned (the grid's own check follows)
+        raise InvalidArgument(f"--rings {rings} of --ring-width {text} reach |k| = {float(1 + width * rings):g}; "
+                              f"at most {MAX_RINGS:.0e}")
+    return width_layout(text, rings)
 
 
 def _torus(args) -> int:

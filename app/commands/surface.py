@@ -15,7 +15,8 @@ from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io.exits import EXIT_DIFFERS, EXIT_OK
 
 from whitenoise_verify.commands import identity
-from whitenoise_verify.commands.arguments import at_least_one as _at_least_one, typed as _argument
+from whitenoise_verify.commands.arguments import (MAX_BAND_WIDTH, MAX_CHECK_RUNS, MAX_ENVELOPE, MAX_MODES,
+    MAX_POINTS_PER_SET, MAX_SETS, MIN_BAND_WIDTH, bounded_number, count, typed as _argument)
 
 DEFAULT_MODES = 48  # degrees 1..6 on a sphere
 DEFAULT_TOLERANCE = 1e-3
@@ -31,10 +32,11 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser("surface-rings", help="radial mean and anisotropy per band of point sets on a mesh")
     p.add_argument("mesh", metavar="MESH", help="triangle mesh: .obj, .ply, .off or .stl")
     p.add_argument("files", metavar="FILE", nargs="*", help="point files ('x y z' lines, CSV or .npy); averaged (K)")
-    p.add_argument("--modes", type=_argument("modes", int, "an integer", _at_least_one("modes")), default=DEFAULT_MODES,
-                   help=f"non-constant eigenfunctions (default {DEFAULT_MODES})")
-    p.add_argument("--band-width", type=_argument("band width", float, "a number", _positive("band width")),
-                   help="band width in sqrt(lambda) (default sqrt(4 pi / area): one degree of a sphere of that area)")
+    p.add_argument("--modes", type=count("modes", 1, MAX_MODES, "the eigen-solve grows fast with the modes"),
+                   default=DEFAULT_MODES, help=f"non-constant eigenfunctions (default {DEFAULT_MODES}, at most {MAX_MODES})")
+    p.add_argument("--band-width", type=bounded_number("band width", MIN_BAND_WIDTH, MAX_BAND_WIDTH),
+                   help="band width in sqrt(lambda) (default sqrt(4 pi / area): one degree of a sphere of that area; "
+                        "at most a million bands over the modes)")
     p.add_argument("--tolerance", type=_argument("tolerance", float, "a number", _positive("tolerance")),
                    default=DEFAULT_TOLERANCE,
                    help=f"largest distance of a point from the mesh, as a fraction of its bounding-box diagonal "
@@ -42,19 +44,67 @@ def add_parser(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print the bands as JSON")
     p.add_argument("--plot", metavar="OUT", help="also draw the bands to OUT.png and OUT.pdf")
     p.add_argument("--generate", metavar="DIR", help="instead, write area-uniform white-noise point sets to DIR")
-    p.add_argument("--N", dest="n_samples", type=_argument("N", int, "an integer", _at_least_one("N")), default=256,
-                   help="points per generated set (default 256)")
-    p.add_argument("--K", dest="sets", type=_argument("K", int, "an integer", _at_least_one("K")), default=10,
-                   help="generated sets (default 10)")
+    p.add_argument("--N", dest="n_samples", type=count("N", 1, MAX_POINTS_PER_SET), default=256,
+                   help=f"points per generated set (default 256, at most {MAX_POINTS_PER_SET:.0e})")
+    p.add_argument("--K", dest="sets", type=count("K", 1, MAX_SETS), default=10,
+                   help=f"generated sets (default 10, at most {MAX_SETS})")
     p.add_argument("--seed", type=_argument("seed", int, "an integer", _check_seed), default=0,
                    help="seed of --generate, --envelope and --check (default 0)")
-    p.add_argument("--envelope", metavar="R", type=_argument("envelope", int, "an integer", _at_least_one("envelope")),
+    p.add_argument("--envelope", metavar="R", type=count("envelope", 1, MAX_ENVELOPE),
                    help="also simulate R white-noise measurements of the same N and K on the mesh and show the 5-95%% "
                         "range of each band's radial mean and anisotropy (dB)")
-    p.add_argument("--check", metavar="RUNS", type=_argument("check", int, "an integer", _at_least_one("check")),
+    p.add_argument("--check", metavar="RUNS", type=count("check", 2, MAX_CHECK_RUNS, "about 2.5 minutes here"),
                    help="instead, check E[P] = 1 and Var P = 2 - (3 - kappa_i)/N of every mode (N = 2 and 16) and "
                         "each band's variance (N = 2) by Monte Carlo with RUNS point sets, Holm at 1e-6, with "
                         "controls that must fail")
+
+
+MAX_GENERATED_POINTS = 3 * 10**7  # --generate K x N: their triangles and barycentric coordinates, about 1 GiB
+MAX_SIMULATED_POINTS = 2 * 10**8  # --envelope R x K x N: about 6 minutes at 48 modes here
+MAX_BANDS = 10**6
+ANNOUNCE_SECONDS = 10.0
+
+
+def _check_sizes(args) -> None:
+    """The sizes that multiply, before the mesh is read or anything solved."""
+    if args.generate is not None and args.sets * args.n_samples > MAX_GENERATED_POINTS:
+        raise InvalidArgument(f"--generate of --K {args.sets} sets of --N {args.n_samples} points is "
+                              f"{args.sets * args.n_samples:.3g} points; at most {MAX_GENERATED_POINTS:.0e} "
+                              f"(about 1 GiB of triangles and barycentric coordinates)")
+
+
+def _check_band_count(basis, width: float, given: bool) -> None:
+    """A band width that would cut the modes' range into more than a million bands (int64 overflow beyond)."""
+    count = float(basis.frequencies[-1]) / width
+    if not count <= MAX_BANDS:
+        smallest = float(basis.frequencies[-1]) / MAX_BANDS
+        raise InvalidArgument(f"{'--band-width' if given else 'the default band width'} {width:g} cuts sqrt(lambda) "
+                              f"up to {float(basis.frequencies[-1]):.4g} into {count:.3g} bands; at most "
+                              f"{MAX_BANDS:.0e}, so a width of at least {smallest:.3g}")
+
+
+def _announce(basis, option: str, points: int, shown: str, n_samples: int) -> None:
+    """Bound the points a simulation draws, and say how long it will take when that is long (a timed pilot)."""
+    import time
+
+    import numpy as np
+
+    from whitenoise_verify.numeric.surfaces.bands import periodograms
+
+    if option == "--envelope" and points > MAX_SIMULATED_POINTS:
+        raise InvalidArgument(f"{shown} draws {points:.3g} points (R x K x N); at most {MAX_SIMULATED_POINTS:.0e} "
+                              f"(about 6 minutes at 48 modes here)")
+    n = max(1, min(n_samples, 1000))
+    pilot = max(n, min(points, 40_000) // n * n)  # sets of the run's own N: the per-set work counts too
+    rng = np.random.default_rng(0)  # timing only: no result depends on these points
+    faces = rng.integers(0, len(basis.mesh.faces), pilot)
+    weights = rng.dirichlet(np.ones(3), pilot)
+    start = time.perf_counter()
+    periodograms(basis, faces.reshape(-1, n), weights.reshape(-1, n, 3))
+    estimate = (time.perf_counter() - start) * points / pilot
+    if estimate > ANNOUNCE_SECONDS:
+        print(f"whitenoise-verify: {shown}: about {estimate:.0f} s for {points:.3g} points (timed on {pilot})",
+              file=sys.stderr, flush=True)
 
 
 def _positive(name: str):
@@ -263,10 +313,13 @@ def run(args) -> int:
         raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR, or --check RUNS")
     if (args.files and instead) or len(instead) > 1:
         raise InvalidArgument(f"surface-rings {' and '.join(instead)}: give point files, --generate or --check alone")
+    _check_sizes(args)
     mesh = read_mesh(args.mesh)
     width = check_band_width(args.band_width if args.band_width is not None else default_band_width(mesh.area))
     basis, next_frequency = _eigenbasis(mesh, args.modes)
+    _check_band_count(basis, width, args.band_width is not None)
     if args.check is not None:
+        _announce(basis, "--check", args.check * (sum(CHECK_N) + CHECK_N[0]), f"--check {args.check}", 8)
         return _check(basis, bands(basis, width, next_frequency), args.check, args.seed, args.json)
     if args.generate is not None:
         return _generate(basis, args.generate, args.n_samples, args.sets, args.seed)
@@ -279,6 +332,7 @@ def run(args) -> int:
     if args.envelope is not None:
         from whitenoise_verify.numeric.surfaces.bands import white_envelope
 
+        _announce(basis, "--envelope", args.envelope * runs_k * n_samples, f"--envelope {args.envelope}", n_samples)
         envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed)
     if args.json:
         print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope),

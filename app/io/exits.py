@@ -124,11 +124,13 @@ def _stdout_closed() -> bool:
 
 
 def _ended(body: Callable[[], int]) -> int:
-    """``body``'s code; argparse's --help and --version end with SystemExit, which becomes their code."""
+    """``body``'s code; argparse's --help and --version end with SystemExit, raised on once what they
+    printed has reached stdout (a closed pipe there is a BrokenPipeError, hence 141, not exit 0)."""
     try:
         return body()
-    except SystemExit as ending:
-        return ending.code if isinstance(ending.code, int) else EXIT_USAGE
+    except SystemExit:
+        sys.stdout.flush()
+        raise
 
 
 def run_command(body: Callable[[], int], prog: str, usage_errors: tuple[type[BaseException], ...],
