@@ -22,8 +22,7 @@ BAD_MESHES = [  # (file name, contents, words the one-line error must contain)
      "non-manifold"),
     ("two.off", "OFF\n6 2 0\n" + TRIANGLE + "5 0 0\n6 0 0\n5 1 0\n3 0 1 2\n3 3 4 5\n", "2 connected components"),
     ("loose.off", "OFF\n4 1 0\n" + TRIANGLE + "3 3 3\n3 0 1 2\n", "in no triangle"),
-    ("quads.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "triangular"),
-    ("quads.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "only triangle"),
+    # quads and polygons are read (split into fans): tests/test_mesh_dialects.py
     ("mesh.xyz", TRIANGLE, "unknown extension"),
 ]
 
