@@ -14,6 +14,7 @@ from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io import EnvironmentFailure
 
 MESH_FORMATS = {".obj": "obj", ".ply": "ply", ".off": "off", ".stl": "stl"}
+MAX_COORDINATE = 1e50  # squared lengths, areas and their products in the cotangent Laplacian stay in float64
 
 
 def _require(module: str):
@@ -43,6 +44,14 @@ def read_mesh(path: str):
         vertices, faces = read_mesh_file(path, suffix)
     except InvalidArgument as error:
         raise InvalidArgument(f"MESH={path!r} cannot be read as {MESH_FORMATS[suffix].upper()}: {error}") from None
+    import numpy as np
+
+    with np.errstate(invalid="ignore"):
+        far = ~(np.abs(vertices) <= MAX_COORDINATE) & np.isfinite(vertices)
+    if far.any():
+        row = int(np.flatnonzero(far.any(axis=1))[0])
+        raise InvalidArgument(f"MESH={path!r}: vertex {row} = {vertices[row].tolist()} has a coordinate beyond "
+                              f"{MAX_COORDINATE:g} (lengths and areas would overflow): scale the mesh")
     try:
         return check_mesh(vertices, faces)
     except InvalidArgument as error:

@@ -28,6 +28,7 @@ import signal
 import sys
 import threading
 import traceback
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
@@ -140,41 +141,52 @@ def run_command(body: Callable[[], int], prog: str, usage_errors: tuple[type[Bas
         _say(prog, "error: standard output is closed (>&-): nothing can be printed; redirect it, "
                    "e.g. >/dev/null, to discard it")
         return EXIT_ENVIRONMENT
-    with sigterm_raises():
-        try:
-            code = _ended(body)
-            sys.stdout.flush()  # a closed pipe shows up here, not in the interpreter's exit
-            return code
-        except BrokenPipeError:
-            _silence_stdout()
-            return EXIT_BROKEN_PIPE
-        except usage_errors as error:
-            _say(prog, f"error: {error}")
-            return EXIT_USAGE
-        except EnvironmentFailure as error:
-            _say(prog, f"error: {error}")
-            return EXIT_ENVIRONMENT
-        except MemoryError as error:
-            _say(prog, f"error: out of memory{f' ({error})' if str(error) else ''}; ask for less work")
-            return EXIT_ENVIRONMENT
-        except ModuleNotFoundError as error:
-            if not _missing_module(error, own_packages):
-                return _internal(prog)
-            _say(prog, f"error: the Python package {error.name!r} is not installed (pip install {error.name})")
-            return EXIT_ENVIRONMENT
-        except OSError as error:
-            _say(prog, f"error: {_os_error_text(error)}")
-            # A path the user named that cannot be used is a usage error; the rest is the machine's.
-            usage = error.filename is not None and not is_environment_error(error)
-            return EXIT_USAGE if usage else EXIT_ENVIRONMENT
-        except Terminated:
-            _say(prog, "terminated (SIGTERM); temporary files removed")
-            return EXIT_TERMINATED
-        except KeyboardInterrupt:
-            _say(prog, "interrupted (SIGINT); temporary files removed")
-            return EXIT_INTERRUPTED
-        except Exception:
+    with sigterm_raises(), warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")  # each distinct warning once
+        code = _run(body, prog, usage_errors, own_packages)
+    if caught and code in (EXIT_OK, EXIT_DIFFERS):  # after an error, the error alone is the story
+        first = caught[0]
+        more = f" ({len(caught)} warnings in all)" if len(caught) > 1 else ""
+        _say(prog, f"warning: {str(first.message).splitlines()[0]} ({first.category.__name__}){more}")
+    return code
+
+
+def _run(body: Callable[[], int], prog: str, usage_errors: tuple[type[BaseException], ...],
+         own_packages: tuple[str, ...]) -> int:
+    try:
+        code = _ended(body)
+        sys.stdout.flush()  # a closed pipe shows up here, not in the interpreter's exit
+        return code
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except usage_errors as error:
+        _say(prog, f"error: {error}")
+        return EXIT_USAGE
+    except EnvironmentFailure as error:
+        _say(prog, f"error: {error}")
+        return EXIT_ENVIRONMENT
+    except MemoryError as error:
+        _say(prog, f"error: out of memory{f' ({error})' if str(error) else ''}; ask for less work")
+        return EXIT_ENVIRONMENT
+    except ModuleNotFoundError as error:
+        if not _missing_module(error, own_packages):
             return _internal(prog)
+        _say(prog, f"error: the Python package {error.name!r} is not installed (pip install {error.name})")
+        return EXIT_ENVIRONMENT
+    except OSError as error:
+        _say(prog, f"error: {_os_error_text(error)}")
+        # A path the user named that cannot be used is a usage error; the rest is the machine's.
+        usage = error.filename is not None and not is_environment_error(error)
+        return EXIT_USAGE if usage else EXIT_ENVIRONMENT
+    except Terminated:
+        _say(prog, "terminated (SIGTERM); temporary files removed")
+        return EXIT_TERMINATED
+    except KeyboardInterrupt:
+        _say(prog, "interrupted (SIGINT); temporary files removed")
+        return EXIT_INTERRUPTED
+    except Exception:
+        return _internal(prog)
 
 
 def _internal(prog: str) -> int:
