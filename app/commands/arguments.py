@@ -50,13 +50,18 @@ def whole_number(text: str) -> int:
         return int(value)
 
 
+def shown_integer(value: int) -> str:
+    """An integer for a message: whole up to 30 digits, else its head and its length."""
+    text = str(value) if abs(value) < 10**30 else None
+    return text or f"{str(value)[:12]}... ({len(str(abs(value)))} digits)"
+
+
 def at_least(name: str, low: int, high: int | None = None, why: str = ""):
     """A check: an integer from ``low`` (to ``high``, when given; ``why`` says why the bound is there)."""
 
     def check(value: int) -> int:
         if not value >= low or (high is not None and not value <= high):
-            shown_value = value if abs(value) < 10**30 else f"{str(value)[:12]}... ({len(str(abs(value)))} digits)"
-            raise InvalidArgument(f"{name}={shown_value} must be an integer >= {low}" + (f" and <= {high}" if high else "")
+            raise InvalidArgument(f"{name}={shown_integer(value)} must be an integer >= {low}" + (f" and <= {high}" if high else "")
                                   + (f" ({why})" if why and high is not None and value > high else ""))
         return value
 
@@ -88,7 +93,8 @@ _DECIMAL = re.compile(r"[0-9]{1,12}(?:\.[0-9]{0,12})?|\.[0-9]{1,12}")
 def ratio(text: str) -> Fraction:
     """'2', '2.5' or '3/2': a ring width read exactly, ASCII digits only (no '1e309', no '²')."""
     top, slash, bottom = text.partition("/")
-    if not _DECIMAL.fullmatch(top) or (slash and not re.fullmatch(r"[0-9]{1,12}", bottom)):
+    if not _DECIMAL.fullmatch(top) or (slash and not re.fullmatch(r"[0-9]{1,12}", bottom)) or bottom == "0" * len(
+            bottom) and slash:
         raise ValueError(text)
     value = Fraction(top) / (Fraction(bottom) if slash else 1)
     return value

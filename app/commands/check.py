@@ -394,7 +394,7 @@ def _check_writable(path: str) -> None:
     except OutputError as error:
         raise OutputError(f"--junit-xml {error}") from None
     if not target.parent.is_dir():
-        raise OutputError(f"--junit-xml {str(path)!r}: directory {str(target.parent)!r} does not exist")
+        raise OutputError(f"--junit-xml {str(path)!r}: directory {str(Path(path).parent)!r} does not exist")
 
 
 def _is_file(statement: str) -> bool:

@@ -26,7 +26,9 @@ def _runs_in_range(value: int) -> int:
 
     low = minimum_runs()
     if not low <= value <= MAX_RUNS:
-        raise InvalidArgument(f"runs={value} must be from {low} (the fewest at which every control is rejected "
+        from whitenoise_verify.commands.arguments import shown_integer
+
+        raise InvalidArgument(f"runs={shown_integer(value)} must be from {low} (the fewest at which every control is rejected "
                               f"with the campaign's margin) to {MAX_RUNS}")
     return value
 

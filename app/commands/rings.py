@@ -89,6 +89,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
+    if args.plot == "":
+        raise InvalidArgument("--plot '' is empty: give a file stem, e.g. --plot rings")
     if args.generate is not None:
         if args.files:
             raise InvalidArgument(f"--generate {args.generate!r} writes point sets and reads none; "

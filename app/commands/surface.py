@@ -139,7 +139,7 @@ def _generate(basis, directory: str, n_samples: int, sets: int, seed: int) -> in
     from whitenoise_verify.numeric.pointsets.pointfiles import format_points
     from whitenoise_verify.io import write_atomic
 
-    out = output_directory(directory)
+    out = output_directory(directory, "--generate")
     triangles, barycentric = white_noise_sets(basis, seed, n_samples, sets)
     for i in range(sets):
         write_atomic(out / f"points-{i:03d}.txt", format_points(positions(basis.mesh, triangles[i], barycentric[i])))
@@ -308,6 +308,8 @@ def run(args) -> int:
     from whitenoise_verify.commands.surface_files import read_mesh, require_surface_libraries
 
     require_surface_libraries()
+    if args.plot == "":
+        raise InvalidArgument("--plot '' is empty: give a file stem, e.g. --plot bands")
     instead = [name for name, given in (("--generate", args.generate), ("--check", args.check)) if given is not None]
     if not args.files and not instead:
         raise InvalidArgument("surface-rings needs point files after MESH, or --generate DIR, or --check RUNS")
