@@ -230,6 +230,8 @@ class _Text:
         body = chunk.replace(b",", b" ") if self.csv else chunk
         if body.translate(None, _NUMERIC_BYTES) or not body.endswith(b"\n"):
             return False
+        if body.count(b"\r") != body.count(b"\r\n"):  # a lone CR ends a line, as splitlines says: the slow path
+            return False
         b = np.frombuffer(body, dtype=np.uint8)
         space = (b == 32) | (b == 9) | (b == 13) | (b == 10)
         starts = np.flatnonzero(~space & np.concatenate(([True], space[:-1])))
@@ -237,8 +239,12 @@ class _Text:
         if len(starts) == 0 or int(np.diff(starts, append=len(b)).max()) > MAX_NUMBER_CHARS:
             return False
         newlines = np.flatnonzero(b == 10)
-        per_line = np.bincount(np.searchsorted(newlines, starts), minlength=len(newlines))
+        line_of = np.searchsorted(newlines, starts)
+        per_line = np.bincount(line_of, minlength=len(newlines))
         if not np.all((per_line == 0) | (per_line == self.columns)):
+            return False
+        if self.csv and not _commas_between(np.frombuffer(chunk, dtype=np.uint8), starts, line_of, per_line,
+                                            newlines, self.columns):
             return False
         with warnings.catch_warnings():
             warnings.simplefilter("error", DeprecationWarning)  # numpy warns, not raises, on a partial parse
@@ -257,6 +263,19 @@ LF = b"\n"
 
 class _LongLine(Exception):
     """A line longer than MAX_LINE_BYTES: no point file has one."""
+
+
+def _commas_between(raw: np.ndarray, starts, line_of, per_line, newlines, columns: int) -> bool:
+    """CSV: exactly one comma between neighbouring numbers of a line and none elsewhere, as the slow path splits."""
+    commas = np.flatnonzero(raw == 44)
+    if len(commas) != (columns - 1) * int(np.count_nonzero(per_line)):
+        return False
+    before = np.searchsorted(commas, starts)  # commas before each number
+    same_line = line_of[1:] == line_of[:-1]
+    if not np.all(np.diff(before)[same_line] == 1):
+        return False
+    comma_lines = np.searchsorted(newlines, commas)  # and every comma on a line that holds numbers
+    return bool(np.all(per_line[comma_lines] == columns))
 
 
 def _chunks(handle, size: int):
