@@ -230,11 +230,13 @@ class _Text:
         body = chunk.replace(b",", b" ") if self.csv else chunk
         if body.translate(None, _NUMERIC_BYTES) or not body.endswith(b"\n"):
             return False
-        if body.count(b"\r") != body.count(b"\r\n"):  # a lone CR ends a line, as splitlines says: the slow path
+        if b"\r" in body and body.count(b"\r") != body.count(b"\r\n"):  # a lone CR ends a line (splitlines)
             return False
         b = np.frombuffer(body, dtype=np.uint8)
-        space = (b == 32) | (b == 9) | (b == 13) | (b == 10)
-        starts = np.flatnonzero(~space & np.concatenate(([True], space[:-1])))
+        space = b <= 32  # of the bytes left, only space, tab, CR and LF are <= 32
+        starts = np.flatnonzero(space[:-1] & ~space[1:]) + 1
+        if not space[0]:
+            starts = np.concatenate(([0], starts))
         # a number is at most as long as the gap to the next one: small gaps bound every length at once
         if len(starts) == 0 or int(np.diff(starts, append=len(b)).max()) > MAX_NUMBER_CHARS:
             return False
