@@ -39,7 +39,8 @@ BOMBS = [  # the statement, words of the one-line refusal (each names the term a
     ("E[P] = 9^(9^9)", "is too large"),
     ("E[P] = exp(exp(10^299))", "has an argument of size 1e+299; constant arguments of exp, sin, cos and sinc"),
     ("E[P] = exp(10^5 omega)", "has 100000 in its argument; numbers in the argument of exp, sin, cos and sinc"),
-    ("E[P] = " + "*".join(["123456789012345678901234567890"] * 11), "a number of 321 digits; numbers are limited to 300 digits"),
+    ("E[P] = " + "*".join(["123456789012345678901234567890"] * 11),
+     "a number of 321 digits; numbers are limited to 300 digits"),
 ]
 
 
@@ -193,3 +194,9 @@ def test_a_signal_during_a_guarded_check_ends_the_checking_process_too(tmp_path,
     _, err = process.communicate(timeout=20)
     assert process.returncode == code and "Traceback" not in err
     assert not os.path.exists(f"/proc/{child}") or open(f"/proc/{child}/stat").read().split()[2] == "Z"
+
+
+def test_a_value_beyond_float64_is_evaluated_for_the_reason_not_called_undefined(capsys):
+    assert main(["check", "E[P] = exp(710)"]) == 0
+    out = capsys.readouterr().out
+    assert "right side 2.23399e+308" in out and "undefined" not in out

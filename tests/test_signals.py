@@ -140,20 +140,12 @@ def test_head_reads_its_bytes_and_nothing_is_said(tmp_path):
 
 # --- SIGTERM with workers, --help/--version into a closed pipe, a closed stdout ------------------------------
 
-def _children(pid: int) -> list[int]:
-    try:
-        with open(f"/proc/{pid}/task/{pid}/children") as f:
-            return [int(c) for c in f.read().split()]
-    except FileNotFoundError:
-        return []
-
-
 def test_sigterm_to_montecarlo_with_workers_is_143_terminated_not_sigint():
     process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
                                 "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60
-        while len(_children(process.pid)) < 2:
+        while len(open(f"/proc/{process.pid}/task/{process.pid}/children").read().split()) < 2:
             assert time.monotonic() < deadline and process.poll() is None, "the workers never started"
             time.sleep(0.1)
         time.sleep(0.5)  # blocks in flight

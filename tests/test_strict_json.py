@@ -1,6 +1,8 @@
 """Every command's --json parses with a strict parser (NaN and Infinity refused), edge cases included: N = 1 sets
-on the torus, the sphere and a mesh, statements with undefined values, a file of claims, the mesh check.  The campaign's JSON is parsed strictly by test_campaign.py, and
-``identity.dumps`` itself refuses NaN (a bug, exit 4), so no command can print one."""
+on the torus, the sphere and a mesh, statements with undefined values, a file of claims, the mesh check.
+
+The campaign's JSON is parsed strictly by test_campaign.py, and ``identity.dumps`` itself refuses NaN (a bug,
+exit 4), so no command can print one."""
 
 import json
 import math
@@ -128,3 +130,34 @@ def test_check_file_json_is_strict(capsys):
 def test_symbolic_json_is_strict(capsys):
     report = run_json(capsys, ["symbolic", "--json"])
     assert len(report["claims"]) > 40
+
+
+def test_a_warning_is_one_line_after_success_and_none_after_an_error(capsys, monkeypatch):
+    import warnings
+
+    from whitenoise_verify.commands import cli
+
+    def noisy(*args):
+        for k in range(14):
+            warnings.warn(f"overflow encountered in multiply ({k})", RuntimeWarning)
+        return 0
+
+    monkeypatch.setitem(cli._COMMANDS, "sphere", noisy)
+    assert main(["sphere", "3", "1"]) == 0
+    assert capsys.readouterr().err == ("whitenoise-verify: warning: overflow encountered in multiply (0) "
+                                       "(RuntimeWarning) (14 warnings in all)\n")
+
+    def noisy_then_bad(*args):
+        noisy()
+        raise cli.InvalidArgument("N=0 must be an integer >= 1")
+
+    monkeypatch.setitem(cli._COMMANDS, "sphere", noisy_then_bad)
+    assert main(["sphere", "3", "1"]) == 2
+    assert capsys.readouterr().err == "whitenoise-verify: error: N=0 must be an integer >= 1\n"
+
+
+@pytest.mark.parametrize("vector", [["-1e5", "0.3"], ["0.3", "-2.5e-3"], ["-.5", "-7"]])
+def test_negative_numbers_are_values_not_options(capsys, vector):
+    assert main(["torus", *vector]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("torus, complex basis, omega = (")

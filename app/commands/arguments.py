@@ -61,7 +61,8 @@ def at_least(name: str, low: int, high: int | None = None, why: str = ""):
 
     def check(value: int) -> int:
         if not value >= low or (high is not None and not value <= high):
-            raise InvalidArgument(f"{name}={shown_integer(value)} must be an integer >= {low}" + (f" and <= {high}" if high else "")
+            raise InvalidArgument(f"{name}={shown_integer(value)} must be an integer >= {low}"
+                                  + (f" and <= {high}" if high else "")
                                   + (f" ({why})" if why and high is not None and value > high else ""))
         return value
 

@@ -381,7 +381,7 @@ def run_file(args) -> int:
 
 
 def _check_writable(path: str) -> None:
-    """Before any claim is checked: a name that can be written (``io.files.check_target``) in a directory that exists."""
+    """Before any claim is checked: a name that can be written (``io.files.check_target``), in a directory."""
     from whitenoise_verify.io import check_target
     from whitenoise_verify.io.files import IN_PLACE
 

@@ -28,7 +28,8 @@ def _runs_in_range(value: int) -> int:
     if not low <= value <= MAX_RUNS:
         from whitenoise_verify.commands.arguments import shown_integer
 
-        raise InvalidArgument(f"runs={shown_integer(value)} must be from {low} (the fewest at which every control is rejected "
+        raise InvalidArgument(f"runs={shown_integer(value)} must be from {low} (the fewest at which every control is "
+                              f"rejected "
                               f"with the campaign's margin) to {MAX_RUNS}")
     return value
 

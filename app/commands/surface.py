@@ -33,7 +33,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("mesh", metavar="MESH", help="triangle mesh: .obj, .ply, .off or .stl")
     p.add_argument("files", metavar="FILE", nargs="*", help="point files ('x y z' lines, CSV or .npy); averaged (K)")
     p.add_argument("--modes", type=count("modes", 1, MAX_MODES, "the eigen-solve grows fast with the modes"),
-                   default=DEFAULT_MODES, help=f"non-constant eigenfunctions (default {DEFAULT_MODES}, at most {MAX_MODES})")
+                   default=DEFAULT_MODES,
+                   help=f"non-constant eigenfunctions (default {DEFAULT_MODES}, at most {MAX_MODES})")
     p.add_argument("--band-width", type=bounded_number("band width", MIN_BAND_WIDTH, MAX_BAND_WIDTH),
                    help="band width in sqrt(lambda) (default sqrt(4 pi / area): one degree of a sphere of that area; "
                         "at most a million bands over the modes)")

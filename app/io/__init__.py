@@ -11,6 +11,7 @@ from whitenoise_verify.io.files import OutputError, check_target, output_directo
 
 __all__ = [
     "EXIT_BROKEN_PIPE", "EXIT_DIFFERS", "EXIT_ENVIRONMENT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK",
-    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "check_target", "output_directory",
+    "EXIT_TERMINATED", "EXIT_USAGE", "EnvironmentFailure", "OutputError", "Terminated", "check_target",
+    "output_directory",
     "run_command", "save_figure_atomic", "sigterm_raises", "write_atomic",
 ]
