@@ -24,11 +24,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from whitenoise_verify.derivations.errors import InvalidArgument
-from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, EnvironmentFailure, output_file, write_atomic
+from whitenoise_verify.io import EXIT_DIFFERS, EXIT_OK, EnvironmentFailure, OutputError, output_file, write_atomic
 from whitenoise_verify.commands import identity
+from whitenoise_verify.commands.arguments import count, typed
 
 BASES = ("complex", "real", "cos-cos")
 MAX_CLAIMS = 200  # claims in one file: each takes up to a second or two
+TIME_LIMIT, TIME_LIMIT_MAX = 60.0, 3600.0  # seconds one statement may take to check (each claim of a file)
+MEMORY_LIMIT_GIB, MEMORY_LIMIT_GIB_MAX = 4.0, 64.0
 _ID = re.compile(r"[A-Za-z0-9_.\-]{1,80}")
 _EXPECTED_KEYS = ("expected_verdict", "expected_condition", "expected_set")
 _CLAIM_KEYS = {"id", "statement", "basis", "torus", "latex", "precision", *_EXPECTED_KEYS}
@@ -56,12 +59,32 @@ def add_parser(subparsers) -> None:
                    help="exit 1 unless the verdict is VERDICT (without it, one statement exits 0 whatever its verdict)")
     p.add_argument("--expect-set", metavar="SET",
                    help="with --expect: exit 1 unless the exact set is SET, JSON as the output's holds_exactly_on")
-    p.add_argument("--seed", type=int, default=0, help="seed of the Monte Carlo runs (default 0)")
-    p.add_argument("--runs", type=int, default=20000, help="Monte Carlo runs (default 20000)")
-    p.add_argument("--N", dest="n_samples", type=int, default=4, help="samples per Monte Carlo run (default 4)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the Monte Carlo runs (default 0)")
+    p.add_argument("--runs", type=count("runs", 100, 10**7), default=20000,
+                   help="Monte Carlo runs (default 20000, 100 to 1e7; runs x N at most 2e8)")
+    p.add_argument("--N", dest="n_samples", type=count("N", 1, 1024), default=4,
+                   help="samples per Monte Carlo run (default 4, at most 1024)")
     p.add_argument("--junit-xml", metavar="OUT", help="with a FILE.toml: write a JUnit XML report to OUT")
     p.add_argument("--record", action="store_true",
                    help="with a FILE.toml: write the current verdicts into it as the new expectations")
+    p.add_argument("--time-limit", metavar="SECONDS", type=_limit("time-limit", 1.0, TIME_LIMIT_MAX),
+                   default=TIME_LIMIT, help=f"wall-clock seconds the checker may spend on one statement (default "
+                   f"{TIME_LIMIT:g}, at most {TIME_LIMIT_MAX:g}); past it the run stops with exit 3")
+    p.add_argument("--memory-limit", metavar="GIB", type=_limit("memory-limit", 1.0, MEMORY_LIMIT_GIB_MAX),
+                   default=MEMORY_LIMIT_GIB, help=f"memory (GiB of address space) the checker may use (default "
+                   f"{MEMORY_LIMIT_GIB:g}, at most {MEMORY_LIMIT_GIB_MAX:g}); past it, exit 3")
+
+
+def _seed(text: str) -> int:
+    from whitenoise_verify.numeric.validation import check_seed
+
+    return typed("seed", int, "an integer", check_seed)(text)
+
+
+def _limit(name: str, low: float, high: float):
+    from whitenoise_verify.commands.arguments import bounded_number
+
+    return bounded_number(name, low, high)
 
 
 @dataclass
@@ -134,6 +157,9 @@ def _check_basis(basis: object) -> str:
 def _check_precision(precision: object) -> float | None:
     if precision is None:
         return None
+    if isinstance(precision, int) and not isinstance(precision, bool) and precision.bit_length() > 64:
+        raise InvalidArgument(f"precision, an integer of {len(str(precision))} digits, must be a positive number "
+                              f"below 1e18 (half a unit of the last digit)")
     if isinstance(precision, bool) or not isinstance(precision, (int, float)) or not 0 < precision < float("inf"):
         raise InvalidArgument(f"precision={precision!r} must be a positive number (half a unit of the last digit)")
     return float(precision)
@@ -146,6 +172,22 @@ def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: fl
     claim = user_claim(text, _check_basis(basis), torus, id=id)
     precision = _check_precision(precision)
     return claim if precision is None else replace(claim, precision=precision)
+
+
+def decide_bounded(args, claim, text: str, spelling: str, basis: str, torus: bool,
+                   expected: dict | None = None) -> Outcome:
+    """``decide`` in a child process under ``--time-limit`` and ``--memory-limit`` (an overrun: exit 3)."""
+    from whitenoise_verify.io.bounded import call_bounded
+
+    limit_s = getattr(args, "time_limit", TIME_LIMIT)
+    limit_gib = getattr(args, "memory_limit", MEMORY_LIMIT_GIB)
+    return call_bounded(lambda: decide(claim, text, spelling, basis, torus, expected), limit_s,
+                        int(limit_gib * 2**30), f"checking {claim.id if claim.id != 'user' else 'the statement'} "
+                        f"{_short(text)}")
+
+
+def _short(text: str, width: int = 50) -> str:
+    return repr(text if len(text) <= width else text[: width - 3] + "...")
 
 
 def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: dict | None = None) -> Outcome:
@@ -202,7 +244,8 @@ def statement_expectations(args) -> dict:
 def run_statement(args) -> int:
     expected = statement_expectations(args)
     claim = claim_of(args.statement, args.basis, args.torus, precision=args.precision)
-    outcome = decide(claim, args.statement, spelling(args.statement, args.latex), args.basis, args.torus, expected)
+    outcome = decide_bounded(args, claim, args.statement, spelling(args.statement, args.latex), args.basis,
+                             args.torus, expected)
     code, tests = (EXIT_DIFFERS if outcome.changes() else EXIT_OK), None
     if args.montecarlo or args.montecarlo_optional:
         from whitenoise_verify.commands.check_montecarlo import montecarlo_tests
@@ -259,7 +302,11 @@ def _claim_entry(entry: object, where: str, seen: set[str]) -> FileClaim:
     if not isinstance(torus, bool) or not isinstance(latex, bool):
         raise InvalidArgument(f"{where} ({id}): torus and latex must be true or false")
     expected = {k: entry[k] for k in _EXPECTED_KEYS if k in entry}
+    for key, value in expected.items():
+        _plain(value, f"{where} ({id}): {key}")
     _check_expectations(expected, f"{where} ({id})")
+    if not isinstance(basis, str):
+        raise InvalidArgument(f"{where} ({id}): basis must be a string, not {type(basis).__name__}")
     return FileClaim(id, statement, basis, torus, latex, entry.get("precision"), expected)
 
 
@@ -278,16 +325,49 @@ def _check_expectations(expected: dict, where: str) -> None:
         raise InvalidArgument(f"{where}: {error}") from None
 
 
+MAX_CLAIMS_BYTES = 1 << 20  # 200 claims of 1000-character statements and their expectations fit in a quarter
+MAX_VALUE_DEPTH = 8  # lists and tables nested in an expectation (expected_set is 3 deep)
+
+
+def _plain(value: object, where: str, depth: int = 0) -> None:
+    """An expectation is JSON-like data: strings, booleans, small numbers, lists, tables (no dates, no depth)."""
+    if depth > MAX_VALUE_DEPTH:
+        raise InvalidArgument(f"{where}: nested deeper than {MAX_VALUE_DEPTH}")
+    if isinstance(value, bool) or isinstance(value, str):
+        return
+    if isinstance(value, int):
+        if value.bit_length() > 63:
+            raise InvalidArgument(f"{where}: an integer of {len(str(abs(value)))} digits (at most 18 here)")
+        return
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise InvalidArgument(f"{where}: {value!r} is not a finite number")
+        return
+    if isinstance(value, list):
+        for item in value:
+            _plain(item, where, depth + 1)
+        return
+    if isinstance(value, dict):
+        for item in value.values():
+            _plain(item, where, depth + 1)
+        return
+    raise InvalidArgument(f"{where}: a {type(value).__name__} ({str(value)[:40]}) is not allowed here; use strings, "
+                          f"numbers, true/false, lists and tables")
+
+
 def read_claims(path: Path) -> list[FileClaim]:
     """The claims of a TOML file, each checked for its form (an InvalidArgument naming the file and claim)."""
+    from whitenoise_verify.io.inputs import read_regular
+
+    raw = read_regular(path, "claims file", MAX_CLAIMS_BYTES, InvalidArgument)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InvalidArgument(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise InvalidArgument(f"{path}: cannot be read ({error})") from None
+        data = tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as error:
+        raise InvalidArgument(f"{path}: byte {error.start} is not UTF-8: not a TOML file of claims") from None
     except tomllib.TOMLDecodeError as error:
         raise InvalidArgument(f"{path}: not valid TOML ({error})") from None
+    except RecursionError:
+        raise InvalidArgument(f"{path}: arrays or tables nested too deeply to be claims") from None
     entries = data.get("claim")
     if set(data) - {"claim"} or not isinstance(entries, list) or not entries:
         raise InvalidArgument(f"{path}: expected one or more [[claim]] tables and nothing else")
@@ -312,8 +392,8 @@ def _file_table(outcomes: list[Outcome]) -> str:
 def run_file(args) -> int:
     path = Path(args.statement)
     entries = read_claims(path)
-    if args.junit_xml:
-        output_file(args.junit_xml, "--junit-xml")  # its directory made before any work, as latex -o does
+    if args.junit_xml is not None:
+        _check_writable(args.junit_xml)
     # Read every statement first: a usage error stops the run before anything is checked.
     claims = []
     for e in entries:
@@ -321,7 +401,7 @@ def run_file(args) -> int:
             claims.append(claim_of(e.statement, e.basis, e.torus, id=e.id, precision=e.precision))
         except InvalidArgument as error:
             raise InvalidArgument(f"{path}: claim {e.id!r}: {error}") from None
-    outcomes = [decide(c, e.statement, spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
+    outcomes = [decide_bounded(args, c, e.statement, spelling(e.statement, e.latex), e.basis, e.torus, e.expected)
                 for c, e in zip(claims, entries)]
     if args.record:
         from whitenoise_verify.commands.check_files import record
@@ -329,7 +409,7 @@ def run_file(args) -> int:
         outcomes = [replace(o, expected=o.current()) for o in outcomes]
         record(path, entries, [o.expected for o in outcomes])
     differ = [o for o in outcomes if o.changes()]
-    if args.junit_xml:
+    if args.junit_xml is not None:
         from whitenoise_verify.commands.check_files import junit_xml
 
         write_atomic(Path(args.junit_xml), junit_xml(path, outcomes))
@@ -347,6 +427,21 @@ def run_file(args) -> int:
     return EXIT_DIFFERS if differ else EXIT_OK
 
 
+def _check_writable(path: str) -> None:
+    """Before any claim is checked: a name that can be written (``io.files.check_target``), its directory made
+    as ``latex -o`` makes one (``io.files.output_file``)."""
+    from whitenoise_verify.io import check_target
+    from whitenoise_verify.io.files import IN_PLACE
+
+    if path in IN_PLACE:
+        return
+    output_file(path, "--junit-xml")
+    try:
+        check_target(path)
+    except OutputError as error:
+        raise OutputError(f"--junit-xml {error}") from None
+
+
 def _is_file(statement: str) -> bool:
     return statement.endswith(".toml") and "=" not in statement
 
@@ -360,11 +455,14 @@ def run(args) -> int:
             raise InvalidArgument("--expect and --expect-set apply to one statement; "
                                   "in a file each claim has its own expected_verdict and expected_set")
         return run_file(args)
-    if args.junit_xml or args.record:
+    if args.junit_xml is not None or args.record:
         raise InvalidArgument("--junit-xml and --record need a FILE.toml of claims")
     if args.montecarlo or args.montecarlo_optional:
         _check_montecarlo_arguments(args)
     return run_statement(args)
+
+
+MONTECARLO_SAMPLES_MAX = 2 * 10**8  # runs x N of check --montecarlo: about ten minutes here (4e7 took 2 minutes)
 
 
 def _check_montecarlo_arguments(args) -> None:
@@ -372,6 +470,10 @@ def _check_montecarlo_arguments(args) -> None:
         raise InvalidArgument(f"N={args.n_samples} must be an integer from 1 to 1024")
     if not 100 <= args.runs <= 10**7:
         raise InvalidArgument(f"runs={args.runs} must be from 100 to 10000000")
+    if args.runs * args.n_samples > MONTECARLO_SAMPLES_MAX:
+        raise InvalidArgument(f"--runs {args.runs} x --N {args.n_samples} = {args.runs * args.n_samples:.3g} samples; "
+                              f"at most {MONTECARLO_SAMPLES_MAX:.0e} (about ten minutes), so at most "
+                              f"{MONTECARLO_SAMPLES_MAX // args.n_samples} runs at N = {args.n_samples}")
     if args.seed < 0:
         raise InvalidArgument(f"seed={args.seed} must be an integer >= 0")
 
