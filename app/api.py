@@ -241,9 +241,11 @@ def rings(points, layout="psa", *, basis: str = "complex", count: int = 8, wrap:
         K point sets of one N (their periodograms are averaged), or paths of files in
         psa's format, plain ``x y``, CSV or ``.npy``.
     layout : 'psa' or a width
-        'psa': psa's default rings (width int(5 sqrt N) / int(0.5 int(5 sqrt N)) from
-        ``|k| = 0``, k = 0 in ring 0); a width W (1, 2.5, '3/2'): ``count`` rings of
-        width W from ``|k| = 1``, k = 0 left out (the document's rings).
+        'psa': psa's default rings, in psa's single-precision layout (width ftsize /
+        nbins from ``|k| = 0``, k = 0 in ring 0); a width W (1, 2.5, '3/2'): ``count``
+        rings of width W from ``|k| = 1``, k = 0 left out (the document's rings).  The
+        coordinates are taken as given; ``torus-rings --psa`` reads files into single
+        precision as psa does, so to reproduce it pass ``points.astype(np.float32)``.
     basis : {'complex', 'cos-cos'}
     count : int
         Rings of a width layout.

@@ -213,7 +213,10 @@ def test_rings_from_arrays_equal_rings_from_files_and_the_command(tmp_path):
         assert main(["torus-rings", "--psa", "--json", *map(str, paths)]) == 0
     shown = json.loads(out.getvalue())["rings"]
     assert [r["vectors"] for r in shown] == [r.vectors for r in from_arrays]
-    assert all(abs(r["radial_mean"] - a.radial_mean) < 1e-12 for r, a in zip(shown, from_arrays))
+    # --psa reads coordinates into single precision, as psa does; the API takes the arrays as given
+    as_psa_reads = rings(points.astype(np.float32).astype(np.float64))
+    assert all(abs(r["radial_mean"] - a.radial_mean) < 1e-12 for r, a in zip(shown, as_psa_reads))
+    assert any(abs(r["radial_mean"] - a.radial_mean) > 1e-12 for r, a in zip(shown, from_arrays))
 
 
 def test_rings_of_one_set_and_wrapped_points():

@@ -115,7 +115,7 @@ row = report.Row(id="eq1", equation="1", section="1", statement="F = " + "x" * 2
                  expected_verdict="exact", expected_condition="every real omega", statement_latex="F",
                  rebuilt_latex="F", threshold=None, holds_exactly_on=[["any"]], holds_on="omega any real",
                  holds_on_latex="", limits=[], witnesses=[], classes_tried=8)
-report.rows = lambda: [row] * 3000   # far more than a pipe holds
+report.rows = lambda **kwargs: [row] * 3000   # far more than a pipe holds
 """
 
 
