@@ -188,6 +188,15 @@ class _Unsupported(Exception):
     """An expression the ring conversion does not cover (it is then left unproved)."""
 
 
+Unsupported, IMAG, PI = _Unsupported, _IMAG, _PI  # for the complete procedure (``sets.algebra``)
+
+
+def extra_constants(d: sp.Expr) -> list:
+    """The algebraic constants of d (rational powers of rationals: sqrt 2, 10^(3/10)), each a generator."""
+    return sorted({a for a in d.atoms(sp.Pow) if a.base.is_Rational and a.exp.is_Rational and not a.exp.is_Integer},
+                  key=sp.default_sort_key)
+
+
 def z_form(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> ZForm:
     """d as numerator / (product of denominator factors), built by ring arithmetic, no expansion."""
     d = _opaque(sp.sympify(d))
@@ -195,8 +204,7 @@ def z_form(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> ZForm:
     z = tuple(sp.Dummy(f"z{k}") for k in range(len(components)))
     fixed = [_ZETA, _IMAG, *z, *components]
     others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key)
-    extra = sorted({a for a in d.atoms(sp.Pow) if a.base.is_Rational and a.exp.is_Rational and not a.exp.is_Integer},
-                   key=sp.default_sort_key)
+    extra = extra_constants(d)
     ring = sp.polys.rings.PolyRing([*fixed, *others, _PI, *extra], sp.QQ, sp.polys.orderings.lex)
     top, factors = _Converter(ring, components, z, periods, extra).fraction(d)
     return ZForm(components, z, periods, ring, top, tuple(factors.values()))
