@@ -15,6 +15,7 @@ import os
 import signal
 from dataclasses import asdict, dataclass
 from importlib import resources
+from pathlib import Path
 
 import sympy as sp
 
@@ -47,19 +48,46 @@ class Row:
     witnesses: list
     classes_tried: int
     expected_set: list | None = None
+    within_precision: list | None = None  # a claim with a printed precision: where it is within it
+    expected_within: list | None = None
 
     @property
     def matches(self) -> bool:
         return (self.verdict == self.expected_verdict and self.holds_on == self.expected_condition
-                and self.holds_exactly_on == self.expected_set)
+                and self.holds_exactly_on == self.expected_set and self.within_precision == self.expected_within)
+
+    def record(self) -> dict:
+        """The row as the expected-verdicts file records it."""
+        out = {"verdict": self.verdict, "condition": self.holds_on, "holds_exactly_on": self.holds_exactly_on}
+        if self.within_precision is not None:
+            out["within_precision"] = self.within_precision
+        return out
 
     def as_json(self) -> dict:
         return {**asdict(self), "holds_under": list(self.holds_under), "matches": self.matches}
 
 
+def _record_file():
+    return resources.files(f"{__package__}.claims").joinpath("expected_verdicts.json")
+
+
 def expected_verdicts() -> dict[str, dict]:
-    text = resources.files(f"{__package__}.claims").joinpath("expected_verdicts.json").read_text()
-    return json.loads(text)
+    return json.loads(_record_file().read_text())
+
+
+def record_text(table: list["Row"]) -> str:
+    """The expected-verdicts file for these rows: one claim a line, in document order."""
+    lines = [f"  {json.dumps(r.id)}: {json.dumps(r.record(), ensure_ascii=False)}" for r in table]
+    return "{\n" + ",\n".join(lines) + "\n}\n"
+
+
+def record(table: list["Row"]) -> Path:
+    """Write the current verdicts as the reviewed record (``symbolic --record``, after a review)."""
+    path = Path(str(_record_file()))
+    temporary = path.with_name(f".{path.name}.part")
+    temporary.write_text(record_text(table), encoding="utf-8")
+    os.replace(temporary, path)
+    return path
 
 
 def _equation_text(eq: sp.Eq) -> str:
@@ -129,6 +157,8 @@ def row(claim: Claim, expected: dict[str, dict], forms: dict | None = None) -> R
         witnesses=list(verdict.witnesses),
         classes_tried=verdict.classes_tried,
         expected_set=record.get("holds_exactly_on"),
+        within_precision=verdict.within_precision.json if verdict.within_precision is not None else None,
+        expected_within=record.get("within_precision"),
     )
 
 

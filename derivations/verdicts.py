@@ -17,6 +17,7 @@ from typing import Callable
 import sympy as sp
 
 from whitenoise_verify.derivations import identities, sets, zeros
+from whitenoise_verify.derivations.sets import procedure, rounding
 from whitenoise_verify.derivations.model import K, N, omega, x
 
 EXACT = "exact"
@@ -117,8 +118,15 @@ class Verdict:
     holds_on_latex: str = r"\emptyset"
     limits: tuple[dict, ...] = ()
     witnesses: tuple[dict, ...] = ()
-    classes_tried: int = 0
+    classes_tried: int = 0  # 0: the complete procedure; else the bound of a bounded search (2D)
     unproved: tuple[str, ...] = ()
+    exact_set: sets.ExactSet | None = None
+    within_precision: sets.ExactSet | None = None  # a rounded claim: where |lhs - rhs| <= its precision
+
+    @property
+    def set(self) -> sets.ExactSet:
+        """Where the statement holds exactly: ``.words``, ``.latex``, ``.json``, ``.contains(omega, N)``."""
+        return self.exact_set if self.exact_set is not None else sets.ExactSet.of(self.holds_exactly_on)
 
 
 # --- numbers for reasons -------------------------------------------------------------
@@ -185,36 +193,50 @@ def _log_free(d: sp.Expr) -> sp.Expr:
     return log_term.args[0] - sp.exp(-rest / c)
 
 
-def _case_set(claim: Claim, d: sp.Expr) -> zeros.ZeroSet:
+def _case_set(claim: Claim, d: sp.Expr) -> sets.ExactSet:
     holding = [case.alternative for case, cases in zip(claim.cases, claim.case_expressions(d))
                if all(identities.vanishes_off_zero(e) for e in cases)]
-    return zeros.ZeroSet(sets.simplify(holding), 0, (), ())
+    return sets.ExactSet.of(holding, claim.names)
 
 
 @dataclass(frozen=True)
 class _Findings:
-    exact: zeros.ZeroSet
+    exact: sets.ExactSet
+    bounded: zeros.ZeroSet | None  # the bounded search, where the complete procedure does not apply (2D)
     large_N: zeros.ZeroSet | None  # None: no N in d, or not computed
     large_omega: bool
     N_alone: bool  # omega-free d with lim_{N -> oo} d = 0
 
 
+def exact_set(d: sp.Expr, components: tuple[sp.Symbol, ...], names: tuple[str, ...]):
+    """The set where d vanishes: the complete procedure in 1D, else the bounded search (and what it leaves out)."""
+    if len(components) == 1:
+        try:
+            return procedure.exact_set(d, components[0], N, names), None
+        except zeros.Unsupported:
+            pass
+    found = zeros.zero_set(d, components, N)
+    note = () if sets.everywhere(found.alternatives) else (
+        f"classes r/q + Z with q > {found.max_q} (only q <= {found.max_q} and some irrational points were tried)",)
+    return sets.ExactSet.of(found.alternatives, names, note), found
+
+
 def _findings(claim: Claim, d: sp.Expr) -> _Findings:
     if claim.cases is not None:
-        return _Findings(_case_set(claim, d), None, False, False)
+        return _Findings(_case_set(claim, d), None, None, False, False)
     target = _log_free(d)
-    exact = zeros.zero_set(target, claim.components, N)
+    exact, bounded = exact_set(target, claim.components, claim.names)
     if sets.everywhere(exact.alternatives):
-        return _Findings(exact, None, False, False)
+        return _Findings(exact, bounded, None, False, False)
     frequency_free = not (d.free_symbols & set(claim.components))
     large_omega = (len(claim.components) == 1 and not frequency_free
                    and _is_zero(identities.large_omega_value(d)))
     if frequency_free:
-        return _Findings(exact, None, large_omega, _is_zero(identities.large_N_value(d)))
+        return _Findings(exact, bounded, None, large_omega, _is_zero(identities.large_N_value(d)))
     large_N = None
     if target.has(N) and not target.has(sp.log):
         large_N = zeros.large_N_set(target, claim.components, N)
-    return _Findings(exact, large_N, large_omega, False)
+    return _Findings(exact, bounded, large_N, large_omega, False)
 
 
 def _is_zero(value) -> bool:
@@ -224,11 +246,20 @@ def _is_zero(value) -> bool:
 # --- the verdict -----------------------------------------------------------------------
 
 
-def _tried(claim: Claim, found: zeros.ZeroSet) -> str:
+def _tried(claim: Claim, found: _Findings) -> str:
     if claim.cases is not None:
         return claim.checked_by
-    return (f"every other class r/q + Z with q <= {found.max_q} and the irrational points tried fail"
-            if found.max_q else "")
+    if found.bounded is not None:
+        return (f"every other class r/q + Z with q <= {found.bounded.max_q} and the irrational points tried fail"
+                if found.bounded.max_q else "")
+    if found.exact.complete:
+        return "every other omega and N proved to fail"
+    return "every other rational and irrational class proved to fail"
+
+
+def _holding(exact: sets.ExactSet) -> tuple:
+    """The alternatives that are conditions (a relation between omega and N is not one)."""
+    return tuple(a for a in exact.alternatives if not any(isinstance(e, sets.Relation) for e in a.elements))
 
 
 def check(claim: Claim) -> Verdict:
@@ -236,39 +267,50 @@ def check(claim: Claim) -> Verdict:
     d = sp.expand(claim.difference().doit(), log=False)
     found = _findings(claim, d)
     names = claim.names
-    exact_set = found.exact.alternatives
-    words, latex = sets.words(exact_set, names), sets.latex(exact_set, names)
+    exact = found.exact
+    exact_set = exact.alternatives
+    words, latex = exact.words, exact.latex
+    bounded = found.bounded
     record = dict(holds_exactly_on=exact_set, holds_on=words, holds_on_latex=latex,
-                  witnesses=_failure_points(claim, found.exact), classes_tried=found.exact.max_q,
-                  unproved=found.exact.unproved)
+                  witnesses=_failure_points(claim, bounded) if bounded else (),
+                  classes_tried=bounded.max_q if bounded else 0,
+                  unproved=bounded.unproved if bounded else (), exact_set=exact)
     if sets.everywhere(exact_set):
         how = f" ({claim.checked_by})" if claim.checked_by else ""
         return Verdict(claim.id, EXACT, f"holds for {words}{how}", (words,), **record)
+    within = _within_precision(claim, d)
+    record["within_precision"] = within
     shown = witness(claim)
     fails = f"; fails {shown}" if shown else ""
-    if found.exact.unproved:
-        fails += f"; looks 0 but is not proved at: {'; '.join(found.exact.unproved)}"
+    if bounded is not None and bounded.unproved:
+        fails += f"; looks 0 but is not proved at: {'; '.join(bounded.unproved)}"
+    if exact.leaves_out:
+        fails += f"; not decided: {'; '.join(exact.leaves_out)}"
     limits = _limit_records(claim, found, exact_set)
     limit_words = [entry["in words"] for entry in limits]
     record["limits"] = tuple(limits)
-    tried = _tried(claim, found.exact)
+    tried = _tried(claim, found)
+    holding = _holding(exact)
     domain = claim.stated_domain
     if domain is not None and domain != OMEGA_TO_INFINITY and not sets.within(domain, exact_set):
         where = sets.words(domain, names)
         holds = f"holds exactly for {words}" if exact_set else "holds exactly nowhere"
         reason = f"false as written: fails inside its stated domain ({where}){fails}; {holds}"
         return Verdict(claim.id, FALSE, reason, (words,) if exact_set else (), **record)
-    if domain == OMEGA_TO_INFINITY and not found.large_omega and not exact_set:
+    if domain == OMEGA_TO_INFINITY and not found.large_omega and not holding:
         reason = f"false as written: does not hold even as omega -> oo{fails}"
-        return Verdict(claim.id, FALSE, reason, (), **record)
-    if exact_set:
+        return Verdict(claim.id, FALSE, reason, (words,) if exact_set else (), **record)
+    if holding:
         also = f", and {' and '.join(limit_words)}" if limit_words else ""
         note = f" ({tried})" if tried else ""
         reason = f"holds exactly for {words}{note}{also}{fails}"
         return Verdict(claim.id, EXACT_UNDER_CONDITION, reason, (words, *limit_words), **record)
+    exactly = f"exactly: {words}" if exact_set else "exactly nowhere"
+    if within is not None and within.alternatives:
+        fails += f"; within the printed precision +-{claim.precision} exactly for {within.words}"
     if limit_words:
-        note = f"; exactly nowhere ({tried})" if tried else "; exactly nowhere"
-        reason = f"holds {' and '.join(limit_words)}{note}{fails}"
+        note = f" ({tried})" if tried else ""
+        reason = f"holds {' and '.join(limit_words)}; {exactly}{note}{fails}"
         return Verdict(claim.id, ASYMPTOTIC, reason, tuple(limit_words), **record)
     if claim.precision is not None:
         for where, value in _rounding_candidates(d):
@@ -278,10 +320,20 @@ def check(claim: Claim) -> Verdict:
     return Verdict(claim.id, FALSE, f"holds nowhere, exactly or in a limit ({tried}){fails}", (), **record)
 
 
+def _within_precision(claim: Claim, d: sp.Expr) -> sets.ExactSet | None:
+    """Where a claim with a printed precision is within it (1D: decided exactly on classes, in N)."""
+    if claim.precision is None or len(claim.components) != 1:
+        return None
+    try:
+        return rounding.within_precision(d, claim.components[0], N, claim.precision, claim.names)
+    except (zeros.Unsupported, ValueError):
+        return None
+
+
 def _limit_records(claim: Claim, found: _Findings, exact_set) -> list[dict]:
     """The limits in which d -> 0 that say more than the exact set does."""
     out = []
-    generic = any(all(e in (sets.ANY, sets.NONZERO) for e in a) for a in exact_set)
+    generic = any(all(e in (sets.ANY, sets.NONZERO) for e in a.elements) and a.n.kind == "all" for a in exact_set)
     if found.large_omega and not generic:
         out.append({"limit": "omega -> oo", "in words": "elsewhere in the limit omega -> oo" if exact_set
                     else "in the limit omega -> oo", "holds_on": [["any"]]})

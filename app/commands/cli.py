@@ -35,12 +35,17 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False) -> int:
+def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, record: bool = False) -> int:
     from whitenoise_verify.derivations.report import rows
 
     from whitenoise_verify.commands import symbolic_report
 
     table = rows()
+    if record:
+        from whitenoise_verify.derivations.report import record as write_record
+
+        print(f"wrote the {len(table)} verdicts to {write_record(table)}")
+        return EXIT_OK
     if as_json:
         print(identity.dumps([r.as_json() for r in table], indent=2))
     elif markdown:
@@ -165,6 +170,8 @@ def parser() -> argparse.ArgumentParser:
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
     sym.add_argument("--markdown", action="store_true", help="print the verdict table as the README shows it")
+    sym.add_argument("--record", action="store_true",
+                     help="after reviewing every change: write the verdicts as the new record (expected_verdicts.json)")
     sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
                      help="after the summary table, each claim's statement, rebuilt form and reason")
     montecarlo_command.add_parser(sub)
@@ -243,7 +250,7 @@ def run_everything(verbose: bool = False) -> int:
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown, a.record),
     "montecarlo": montecarlo_command.run,
     "latex": lambda a: run_latex(a.directory, a.pdf),
     "plot": lambda a: run_plot(a.directory, a.seed),

@@ -8,7 +8,7 @@ from sympy import Eq, Integral, KroneckerDelta, Rational, Sum, cos, pi, sqrt
 from whitenoise_verify.derivations.induction import partial_moment, step_residual
 from whitenoise_verify.derivations.model import N, expect_one_sample, n, x
 from whitenoise_verify.derivations.quantities import mean_power, power_variance
-from whitenoise_verify.derivations.sets import Classes
+from whitenoise_verify.derivations.sets import NONNEGATIVE, Classes
 from whitenoise_verify.derivations.verdicts import OMEGA_TO_INFINITY, Case, Claim
 from whitenoise_verify.derivations.claims.complex_basis import EQ6_RESIDUAL
 from whitenoise_verify.derivations.claims.notation import (split_at_large_omega, COMPLEX, E_P, REAL, R_m, S_m,
@@ -46,9 +46,9 @@ def _diagonal_and_off(low: sp.Expr):
     return reduce
 
 
-_NONZERO_INDEX, _ZERO_INDEX = Classes(1, (0,)), Classes(1, (), True)
-INDEX_DOMAIN = ((Classes(1, (0,), True), Classes(1, (0,), True)),)
-"""Eq. 13's own domain: integer omega = 0, 1, 2, ... for both indices."""
+_NONZERO_INDEX, _ZERO_INDEX = Classes(1, (0,), sign=NONNEGATIVE), Classes(1, (), True)
+INDEX_DOMAIN = ((Classes(1, (0,), True, sign=NONNEGATIVE), Classes(1, (0,), True, sign=NONNEGATIVE)),)
+"""Eq. 13's own domain: integer omega = 0, 1, 2, ... for both indices (nonnegative, as m and n are)."""
 
 INDEX_CASES = (
     Case((_NONZERO_INDEX, _NONZERO_INDEX), _diagonal_and_off(1)),

@@ -44,9 +44,20 @@ class FieldForm:
 
 
 @cache
-def _field(extra: tuple) -> object:
-    """Q(i) (SymPy's Gaussian rationals, the fast case), or Q(i, extra) as an algebraic field."""
-    return sp.QQ.algebraic_field(sp.I, *extra) if extra else sp.QQ_I
+def _field(extra: tuple) -> tuple:
+    """K and its generators i, extra... as elements of K.
+
+    Q(i) is SymPy's Gaussian rationals (the fast case); otherwise Q(theta) for a primitive
+    element theta, with i and each constant written in theta by ``primitive_element``
+    (converting them with ``from_sympy`` would search for a field isomorphism each time).
+    """
+    if not extra:
+        return sp.QQ_I, (sp.QQ_I.from_sympy(sp.I),)
+    x = sp.Dummy("x")
+    minimal, coeffs, reps = sp.primitive_element([sp.I, *extra], x, ex=True)
+    theta = sp.Add(*(c * e for c, e in zip(coeffs, [sp.I, *extra])))
+    K = sp.QQ.algebraic_field((sp.Poly(minimal, x), theta))
+    return K, tuple(K.new([sp.QQ(int(sp.Rational(c).p), int(sp.Rational(c).q)) for c in rep]) for rep in reps)
 
 
 def field_form(d: sp.Expr, omega: sp.Symbol) -> FieldForm:
@@ -57,7 +68,8 @@ def field_form(d: sp.Expr, omega: sp.Symbol) -> FieldForm:
     extra_at = [k for k, s in enumerate(symbols) if s in set(zeros.extra_constants(d))]
     pi_at = symbols.index(zeros.PI)
     rest_at = [k for k in range(len(symbols)) if k not in (0, imag, z, symbols.index(omega), pi_at, *extra_at)]
-    K = _field(tuple(symbols[k] for k in extra_at))
+    extra = tuple(symbols[k] for k in extra_at)
+    K, (imag_K, *extra_K) = _field(extra)
     ring = PolyRing([symbols[z], omega, *(symbols[k] for k in rest_at), zeros.PI], K, sp.polys.orderings.lex)
     keep = [z, symbols.index(omega), *rest_at, pi_at]
     unit = {}
@@ -68,8 +80,10 @@ def field_form(d: sp.Expr, omega: sp.Symbol) -> FieldForm:
             assert monom[0] == 0, "zeta appears only at classes"
             key = (monom[imag] % 4, tuple(monom[k] for k in extra_at))
             if key not in unit:
-                value = sp.I ** key[0] * sp.Mul(*(symbols[k] ** e for k, e in zip(extra_at, key[1])))
-                unit[key] = K.from_sympy(sp.expand(value))
+                value = imag_K ** key[0]
+                for g, e in zip(extra_K, key[1]):
+                    value = value * g**e
+                unit[key] = value
             m = tuple(monom[k] for k in keep)
             terms[m] = terms.get(m, K.zero) + K.convert(coeff) * unit[key]
         return ring.from_dict({m: c for m, c in terms.items() if c})

@@ -193,9 +193,10 @@ def union(a: Element, b: Element) -> Element | None:
     if NONZERO in (a, b):
         other = b if a == NONZERO else a
         return ANY if isinstance(other, Classes) and other.zero and not other.sign else None
-    if isinstance(a, Classes) and isinstance(b, Classes) and a.sign == b.sign:
+    if isinstance(a, Classes) and isinstance(b, Classes) and (a.sign == b.sign or not a.r or not b.r):
+        sign = a.sign if a.r else b.sign  # {0} alone has no sign to keep
         q, period = math.lcm(a.q, b.q), math.lcm(a.period, b.period)
-        return classes(q, a.residues(q, period) | b.residues(q, period), a.zero or b.zero, period, a.sign)
+        return classes(q, a.residues(q, period) | b.residues(q, period), a.zero or b.zero, period, sign)
     return None
 
 

@@ -106,6 +106,18 @@ def _undefined_classes(form: algebra.FieldForm) -> set:
     return out
 
 
+def _without_monomial(polys: list) -> list:
+    """The polynomials divided by the largest monomial dividing all of them."""
+    low = None
+    for p in polys:
+        for monom in p.monoms():
+            low = monom if low is None else tuple(min(a, b) for a, b in zip(low, monom))
+    if low is None or not any(low):
+        return polys
+    ring = polys[0].ring
+    return [ring.from_dict({tuple(a - b for a, b in zip(m, low)): c for m, c in p.terms()}) for p in polys]
+
+
 def _extra_factor(Fall, H, form: algebra.FieldForm):
     """G / H, G the gcd of Fall in K[z, omega, pi]; computed exactly only when a specialization says it is not 1.
 
@@ -114,6 +126,8 @@ def _extra_factor(Fall, H, form: algebra.FieldForm):
     """
     ring = Fall[0].ring
     gens = ring.gens
+    Fall = _without_monomial(Fall)  # z^a omega^b pi^c: no root off omega = 0 (the seam's)
+    H = _without_monomial([H])[0]
     f1 = Fall[0]
     special = [f.subs(gens[1], _SAMPLE[0]).subs(gens[2], _SAMPLE[1]) for f in Fall]
     bound = None
@@ -131,7 +145,7 @@ def _extra_factor(Fall, H, form: algebra.FieldForm):
                 return None
     G = algebra.gcd_all(Fall)
     Hs = ring.from_dict({(m[0], 0, 0): c for m, c in H.terms()})
-    rest = G.quo(Hs)
+    rest = _without_monomial([G.quo(Hs)])[0]
     return None if rest.degree(0) <= 0 and rest.degree(1) <= 0 else rest
 
 

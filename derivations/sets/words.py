@@ -108,7 +108,7 @@ def element_words(e: Element, name: str) -> str:
     if isinstance(e, Roots):
         return _roots_words(e, name)
     if isinstance(e, Relation):
-        return f"for each N, the {name} where {e.equation} (a relation between {name} and N, not solved)"
+        return f"at each N possibly isolated {name} where a relation between {name} and N holds (not solved)"
     raise TypeError(e)
 
 
