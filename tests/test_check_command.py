@@ -24,8 +24,11 @@ def test_the_issue_example_is_exact_under_the_condition_omega_a_nonzero_integer(
     result = json.loads(out)
     assert code == 0 and result["verdict"] == "exact under condition"
     assert result["understood"] == "Var[P] = 1 - 1/N"
-    assert result["holds_exactly_on"] == [[{"q": 1, "r": [0], "zero": False}]]
-    assert result["holds_on_text"] == "omega a nonzero integer"
+    # For every N at omega a nonzero integer, at N = 1 for every omega (Var P = 0 = 1 - 1/1 there), and a
+    # relation between omega and N left unsolved (said so, not dropped).
+    assert result["holds_exactly_on"][:2] == [{"omega": ["any"], "N": {"only": [1]}}, [{"q": 1, "r": [0], "zero": False}]]
+    assert result["holds_exactly_on"][2][0]["complete"] is False
+    assert result["holds_on_text"].startswith("N = 1 (omega any real); or omega a nonzero integer; or at each N")
     assert result["versions"]["whitenoise-verify"]
     assert "fails at omega = 3/10" in result["reason"]  # the witness
     assert result["latex"]["statement"] == r"\operatorname{Var}P(\omega)^{\mathrm{c}} = 1 - \frac{1}{N}"
@@ -80,7 +83,9 @@ def test_record_rewrites_the_expectations_and_the_file_then_matches(capsys, tmp_
     code, out, _ = _run(capsys, "--record", str(path))
     assert code == 0 and "comments are not kept" in out
     text = path.read_text()
-    assert "# my comment" not in text and 'expected_verdict = "false as written"' in text
+    # E[P] = 2 holds at omega = 0 for N = 2 (E[P] = N there): exact under that condition
+    assert "# my comment" not in text and 'expected_verdict = "exact under condition"' in text
+    assert 'expected_condition = "omega = 0, N = 2; or at each N' in text
     assert _run(capsys, str(path))[0] == 0
 
 

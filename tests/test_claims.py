@@ -112,8 +112,16 @@ def test_false_verdict_names_a_failing_point():
 
 
 def test_degenerate_mutants_hold_only_at_zero():
-    """The mutants that survive at omega = 0 do so because both sides vanish there (P = N, Var 0)."""
+    """The mutants that survive at omega = 0 do so because both sides vanish there (P = N, Var 0).
+
+    For every N at once they hold only there; Eq. 6 without its omega decay also holds at N = 1
+    (its residual has the factor N - 1), at every omega.
+    """
     for label, claim, verdict in MUTANTS:
         if label in ("anisotropy ~ 1/K^2", "three times as much", "Eq. 6 without its omega decay"):
-            assert check(claim).holds_on == "omega = 0", label
-    assert check(dict((m[0], m[1]) for m in MUTANTS)["Eq. 6 with cos for sin"]).holds_on == "4 omega an odd integer"
+            every_N = [a for a in check(claim).holds_exactly_on if a.n.kind == "all" and a.complete]
+            assert [a.elements for a in every_N] == [(sets.ZERO,)], label
+    decay = dict((m[0], m[1]) for m in MUTANTS)["Eq. 6 without its omega decay"]
+    assert check(decay).holds_on == "N = 1 (omega any real); or omega = 0"
+    assert check(dict((m[0], m[1]) for m in MUTANTS)["Eq. 6 with cos for sin"]).holds_on == (
+        "omega != 0, N = 1; or 4 omega an odd integer")

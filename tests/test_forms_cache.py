@@ -55,5 +55,5 @@ def test_the_key_covers_the_derivation_source(tmp_path, monkeypatch):
     shutil.copytree(forms_cache._ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))
     monkeypatch.setattr(forms_cache, "_ROOT", copy)
     assert forms_cache.source_key() == key
-    (copy / "sets.py").write_text((copy / "sets.py").read_text() + "\n")
+    (copy / "zeros.py").write_text((copy / "zeros.py").read_text() + "\n")
     assert forms_cache.source_key() != key

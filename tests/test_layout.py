@@ -111,7 +111,9 @@ def test_the_walk_finds_circles_and_sees_imports_inside_functions():
 
 def test_derivations_imports_only_sympy_and_the_standard_library():
     assert "numpy" not in sys.stdlib_module_names
-    allowed = {"sympy", "mpmath", "__future__", "whitenoise_verify"} | set(sys.stdlib_module_names)
+    # flint (python-flint): the certified balls and integer factoring of the complete set procedure
+    # (derivations/sets: roots proved by arb interval arithmetic; docs/sets.md says why it earns its place).
+    allowed = {"sympy", "mpmath", "flint", "__future__", "whitenoise_verify"} | set(sys.stdlib_module_names)
     for name in MODULES:
         if not name.startswith("whitenoise_verify.derivations"):
             continue

@@ -90,6 +90,8 @@ class Outcome:
         for key, recorded in self.expected.items():
             if key not in now:
                 lines.append(f"{key[9:]}: recorded {_show(recorded)}, but this engine reports none")
+            elif key == "expected_set" and _same_set(recorded, now[key]):
+                continue
             elif now[key] != recorded:
                 lines.append(f"{key[9:]}: recorded {_show(recorded)}, now {_show(now[key])}")
         return lines
@@ -101,6 +103,16 @@ class Outcome:
             out["expected"] = self.expected
             out["changes"] = self.changes()
         return out
+
+
+def _same_set(recorded, now) -> bool:
+    """The recorded set and the current one mean the same (order, spelling, a TOML-dropped null aside)."""
+    from whitenoise_verify.derivations.sets import ExactSet
+
+    try:
+        return ExactSet.from_json(recorded) == ExactSet.from_json(now)
+    except (KeyError, TypeError, ValueError):
+        return False
 
 
 def _show(value) -> str:
