@@ -316,6 +316,8 @@ def check(claim: Claim) -> Verdict:
         for where, value in _rounding_candidates(d):
             if abs(float(sp.N(value))) <= claim.precision:
                 reason = f"off by {_short(complex(sp.N(value)))} ({where}), within the printed precision +-{claim.precision}"
+                if within is not None and within.alternatives:
+                    reason += f"; within it exactly for {within.words} (elsewhere a region, not described)"
                 return Verdict(claim.id, ROUNDED, reason, (where,), **record)
     return Verdict(claim.id, FALSE, f"holds nowhere, exactly or in a limit ({tried}){fails}", (), **record)
 

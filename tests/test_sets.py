@@ -56,7 +56,8 @@ def test_real_residual_equals_eq6_at_quarter_integers(w, n):
 @pytest.mark.parametrize("claim_id", ["eq16", "abstract_same_mean"])
 def test_quarter_integers_are_in_the_computed_set(claim_id):
     found = check(CLAIMS[claim_id]).holds_exactly_on
-    assert found == ((Classes(4, (0, 1, 3)),),)
+    every_N = [a.elements for a in found if a.complete]
+    assert every_N == [(Classes(4, (0, 1, 3)),)]
     for w in QUARTERS + [Fraction(5), Fraction(-2)]:
         assert sets.member(found, (w,)), w
     for w in (Fraction(1, 2), Fraction(3, 10), Fraction(1, 3), Fraction(0), 0.37):
@@ -114,7 +115,7 @@ def test_eq13_is_false_as_written_and_holds_off_the_zero_pair():
 
 def test_eq4_is_exact_and_says_how_it_was_checked():
     verdict = check(CLAIMS["eq4"])
-    assert verdict.verdict == "exact" and verdict.holds_exactly_on == ((ANY,),)
+    assert verdict.verdict == "exact" and verdict.holds_exactly_on == (sets.Alternative((ANY,)),)
     assert "N = 1, 2" in verdict.reason
 
 
@@ -126,8 +127,8 @@ def test_no_reason_says_only_about_an_exact_set():
 
 def test_omega_zero_is_its_own_seam():
     # Eq. 6 is 0/0 at omega = 0 as printed: the set is "omega != 0", not "every omega".
-    assert check(CLAIMS["eq6"]).holds_exactly_on == ((NONZERO,),)
-    assert check(CLAIMS["eq1"]).holds_exactly_on == ((Classes(1, (), True),),)
+    assert check(CLAIMS["eq6"]).holds_exactly_on == (sets.Alternative((NONZERO,)),)
+    assert check(CLAIMS["eq1"]).holds_exactly_on == (sets.Alternative((Classes(1, (), True),)),)
 
 
 # --- the representation ----------------------------------------------------------
@@ -156,14 +157,14 @@ def test_classes_are_kept_in_lowest_terms():
 def test_simplify_merges_and_drops_subsumed_alternatives():
     half, integer = Classes(2, (1,)), Classes(1, (0,))
     merged = sets.simplify([(integer, ANY), (half, ANY), (integer, integer)])
-    assert merged == ((Classes(2, (0, 1)), ANY),)
+    assert merged == (sets.Alternative((Classes(2, (0, 1)), ANY)),)
 
 
 def test_json_round_trip_and_format():
     alternatives = ((Classes(4, (0, 1, 3)), ANY), (NONZERO, Classes(1, (), True)))
     data = sets.as_json(alternatives)
     assert data == [[{"q": 4, "r": [0, 1, 3], "zero": False}, "any"], ["nonzero", {"q": 1, "r": [], "zero": True}]]
-    assert sets.from_json(data) == alternatives
+    assert sets.from_json(data) == sets.simplify(alternatives)
 
 
 def test_membership_of_irrationals_and_zero():
@@ -178,6 +179,6 @@ def test_a_half_rate_identity_is_proved_not_left_unproved():
 
     d = sp.sin(sp.pi * omega / 2) ** 2 - (1 - sp.cos(sp.pi * omega)) / 2
     found = zeros.zero_set(d, (omega,), N)
-    assert found.alternatives == ((ANY,),) and found.unproved == ()
+    assert found.alternatives == (sets.Alternative((ANY,)),) and found.unproved == ()
     wrong = sp.sin(sp.pi * omega / 2) ** 2 - (1 + sp.cos(sp.pi * omega)) / 2
     assert zeros.zero_set(wrong, (omega,), N).alternatives != ((ANY,),)

@@ -17,6 +17,7 @@ from fractions import Fraction
 ANY = "any"
 NONZERO = "nonzero"
 NONNEGATIVE = "nonnegative"
+FLOAT_NEAR = 1e-12  # a float this close (relative) to a certified root is that root (floats carry ~1e-16)
 
 
 @dataclass(frozen=True, order=True)
@@ -105,23 +106,28 @@ class Roots:
     bound: Fraction | None = None  # |omega| <= bound holds every root (isolated roots, complete)
 
     def as_json(self) -> dict:
-        out = {"equation": self.equation, "roots": [[float(lo), float(hi)] for lo, hi in self.roots],
+        out = {"equation": self.equation, "roots": [list(_outward(lo, hi)) for lo, hi in self.roots],
                "period": self.period, "complete": self.complete}
         if self.pattern:
             out["pattern"] = self.pattern
         return out
 
     def contains_value(self, value) -> bool | None:
-        """Inside a root's certified interval (widths ~1e-12); None where the set is not complete and no root is near."""
-        x = Fraction(value) if isinstance(value, (int, Fraction)) else Fraction(float(value))
+        """A float within FLOAT_NEAR (relative) of a root's certified interval is taken as that root; an
+        exact rational only an exact rational root.  None where the set is not complete and no root is near."""
+        exact = isinstance(value, (int, Fraction))
+        x = Fraction(value) if exact else Fraction(float(value))
+        slack = Fraction(0) if exact else Fraction(FLOAT_NEAR) * max(1, abs(x))
         if self.period is not None:
             x = x % self.period
         for lo, hi in self.roots:
             if lo == hi:
-                if x == lo:
+                if abs(x - lo) <= slack:
                     return True
-            elif lo <= x <= hi:
-                return isinstance(value, float)  # an exact rational is never a transcendental root
+            elif not exact and lo - slack <= x <= hi + slack:
+                return True
+            elif self.period is not None and not exact and x + self.period <= hi + slack and x + self.period >= lo - slack:
+                return True
         return False if self.complete else None
 
 
@@ -140,6 +146,16 @@ class Relation:
 
 
 Element = str | Classes | Roots | Relation
+
+
+def _outward(lo: Fraction, hi: Fraction) -> tuple[float, float]:
+    """Floats around [lo, hi], rounded outward so the float interval still holds the root."""
+    a, b = float(lo), float(hi)
+    if Fraction(a) > lo:
+        a = math.nextafter(a, -math.inf)
+    if Fraction(b) < hi:
+        b = math.nextafter(b, math.inf)
+    return a, b
 
 
 def element_from_json(e) -> Element:

@@ -10,6 +10,7 @@ built back from its JSON by ``ExactSet.from_json`` and compared by meaning with
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 from itertools import combinations
 
 from whitenoise_verify.derivations.sets import words as _words
@@ -213,7 +214,8 @@ class ExactSet:
                 continue
             if N is not None and not a.n.holds(N):
                 continue
-            answers = [element_contains(e, v) for e, v in zip(a.elements, point)]
+            answers = [_relation_at(e, point, N) if isinstance(e, Relation) else element_contains(e, v)
+                       for e, v in zip(a.elements, point)]
             if all(x is True for x in answers):
                 return True
             unknown |= any(x is None for x in answers) and not any(x is False for x in answers)
@@ -224,6 +226,21 @@ class ExactSet:
 
     def __hash__(self) -> int:
         return hash(len(self.alternatives))
+
+
+def _relation_at(e: Relation, point, n) -> bool | None:
+    """False where the relation's left side is clearly nonzero at (omega, N) (30 digits), else None."""
+    if n is None or not all(isinstance(v, (int, Fraction)) for v in point) or len(point) != 1:
+        return None
+    import sympy as sp  # noqa: PLC0415  (the relation is SymPy text)
+
+    lhs = sp.sympify(e.equation.partition("=")[0], locals={"N": sp.Symbol("N"), "omega": sp.Symbol("omega")})
+    w = point[0]
+    value = lhs.subs({sp.Symbol("omega"): sp.Rational(w.numerator, w.denominator) if isinstance(w, Fraction)
+                      else sp.Integer(w), sp.Symbol("N"): n}).evalf(30)
+    if value.has(sp.nan, sp.zoo) or not value.is_number:
+        return None
+    return False if abs(complex(value)) > 1e-20 else None
 
 
 def _same_element(a: Element, b: Element) -> bool:
