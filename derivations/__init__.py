@@ -3,18 +3,42 @@
 Every function returns a SymPy expression in ``N`` and ``omega``, correct for every
 real omega (omega = 0 included) and every integer N >= 1.  ``basis`` is
 ``"complex"`` or ``"real"``.
+
+The names below are imported on first use (PEP 562), so that reading a statement
+(``derivations.statements.grammar``) or raising ``InvalidArgument`` does not load
+SymPy and build every claim first.
 """
 
-from whitenoise_verify.derivations import sets
-from whitenoise_verify.derivations.claims import claims
+import importlib
+
 from whitenoise_verify.derivations.errors import BASES, MOMENTS, InvalidArgument
-from whitenoise_verify.derivations.induction import document_step, partial_moment, step_residual
-from whitenoise_verify.derivations.model import K, N, omega
-from whitenoise_verify.derivations.quantities import (accumulated_residual, anisotropy, anisotropy_db,
-    at_half_integer_omega, at_integer_omega, averaged_mean, averaged_variance, epsilon, large_N_limit, mean_power,
-    power_variance, residual_threshold, second_moment)
-from whitenoise_verify.derivations.induction import large_omega_limit
-from whitenoise_verify.derivations.verdicts import VERDICTS, Claim, Verdict, check
+
+_QUANTITIES = ("accumulated_residual", "anisotropy", "anisotropy_db", "at_half_integer_omega", "at_integer_omega",
+               "averaged_mean", "averaged_variance", "epsilon", "large_N_limit", "mean_power", "power_variance",
+               "residual_threshold", "second_moment")
+_NAMES = {
+    "claims": "claims", "document_step": "induction", "partial_moment": "induction", "step_residual": "induction",
+    "large_omega_limit": "induction", "K": "model", "N": "model", "omega": "model",
+    "VERDICTS": "verdicts", "Claim": "verdicts", "Verdict": "verdicts", "check": "verdicts",
+    **{name: "quantities" for name in _QUANTITIES},
+}
+
+
+def __getattr__(name: str):
+    if name == "sets":
+        return importlib.import_module(f"{__name__}.sets")
+    try:
+        module = _NAMES[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_NAMES) | {"sets"})
+
 
 __all__ = [
     "BASES", "MOMENTS", "VERDICTS", "Claim", "InvalidArgument", "K", "N", "Verdict",

@@ -214,11 +214,63 @@ def exact_set(d: sp.Expr, components: tuple[sp.Symbol, ...], names: tuple[str, .
         try:
             return procedure.exact_set(d, components[0], N, names), None
         except zeros.Unsupported:
-            pass
+            scaled = _through_a_product(d, components[0], names)
+            if scaled is not None:
+                return scaled, None
     found = zeros.zero_set(d, components, N)
-    note = () if sets.everywhere(found.alternatives) else (
-        f"classes r/q + Z with q > {found.max_q} (only q <= {found.max_q} and some irrational points were tried)",)
-    return sets.ExactSet.of(found.alternatives, names, note), found
+    if sets.everywhere(found.alternatives):
+        return sets.ExactSet.of(found.alternatives, names), found
+    note = f"classes r/q + Z with q > {found.max_q} (only q <= {found.max_q} and some irrational points were tried)"
+    if len(components) == 2:
+        slices = _torus_slices(d, components, names)
+        if slices is not None:
+            note = (f"points where both frequencies are special: classes r/q + Z with q <= {found.max_q} tried in "
+                    "each, others not decided; curves tying omega_1 to omega_2 or to N not solved")
+            return sets.ExactSet.of(slices + [a for a in found.alternatives], names, (note,)), found
+    return sets.ExactSet.of(found.alternatives, names, (note,)), found
+
+
+def _through_a_product(d: sp.Expr, component: sp.Symbol, names) -> sets.ExactSet | None:
+    """When d depends on omega and a real x only through u = omega x (Eq. 1's exp(-2 pi i omega x)).
+
+    For omega != 0, u runs over every real as x does, so d = 0 for every x exactly when g(u) = d
+    vanishes identically (decided by the complete procedure in u); omega = 0 is the seam.
+    """
+    u = sp.Dummy("u", real=True)
+    for x in sorted(d.free_symbols - {component, N}, key=sp.default_sort_key):
+        if not x.is_real:
+            continue
+        g = sp.expand(sp.expand(d).subs(x, u / component))
+        if g.has(component):
+            continue
+        try:
+            everywhere = sets.everywhere(procedure.exact_set(g, u, N).alternatives)
+        except zeros.Unsupported:
+            return None
+        at_zero = sp.sympify(d).subs(component, 0).doit()
+        zero = not at_zero.has(sp.nan, sp.zoo) and sp.simplify(at_zero) == 0
+        alternatives = [(sets.ANY if zero else sets.NONZERO,)] if everywhere else ([(sets.ZERO,)] if zero else [])
+        return sets.ExactSet.of(alternatives, names)
+    return None
+
+
+def _torus_slices(d: sp.Expr, components, names):
+    """Every set omega_1 in S x (omega_2 any), and the mirror: the complete procedure with the other free."""
+    out = []
+    for k, c in enumerate(components):
+        other = components[1 - k]
+        try:
+            free = procedure.exact_set(d, c, N, (names[k],), components)
+            d0 = sp.sympify(d).subs(other, 0).doit()
+            at_zero = None if d0.has(sp.nan, sp.zoo) else procedure.exact_set(d0, c, N, (names[k],), components)
+        except zeros.Unsupported:
+            return None
+        for piece, fill in ((free, sets.NONZERO), (at_zero, sets.ZERO)):
+            for a in (piece.alternatives if piece is not None else ()):
+                if a.complete:
+                    elements = (a.elements[0], fill) if k == 0 else (fill, a.elements[0])
+                    out.append(sets.Alternative(elements, a.n))
+    return out
 
 
 def _findings(claim: Claim, d: sp.Expr) -> _Findings:

@@ -140,7 +140,11 @@ def _check_precision(precision: object) -> float | None:
 
 def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: float | None = None):
     """Read the statement (an InvalidArgument if it cannot be), as the Claim the checker takes."""
-    from whitenoise_verify.derivations.statements import user_claim
+    from whitenoise_verify.derivations.statements import grammar
+
+    # The grammar alone first (lark, no SymPy): a statement that does not parse answers at once.
+    grammar.parse_tree(grammar.suite_marks(grammar.check_bounds(text))[0])
+    from whitenoise_verify.derivations.statements.claim import user_claim
 
     claim = user_claim(text, _check_basis(basis), torus, id=id)
     precision = _check_precision(precision)

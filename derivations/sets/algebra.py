@@ -60,11 +60,17 @@ def _field(extra: tuple) -> tuple:
     return K, tuple(K.new([sp.QQ(int(sp.Rational(c).p), int(sp.Rational(c).q)) for c in rep]) for rep in reps)
 
 
-def field_form(d: sp.Expr, omega: sp.Symbol) -> FieldForm:
-    """d over K; raises ``zeros.Unsupported`` outside exponential polynomials with rational rates."""
-    form = zeros.z_form(d, (omega,))
+def field_form(d: sp.Expr, omega: sp.Symbol, components: tuple = ()) -> FieldForm:
+    """d over K; raises ``zeros.Unsupported`` outside exponential polynomials with rational rates.
+
+    With several frequency ``components`` (the torus), the others' z and omega are generators
+    of the rest, like N: the set found is then the one for every value of the other frequency.
+    """
+    components = tuple(components) or (omega,)
+    form = zeros.z_form(d, components)
     symbols = form.ring.symbols
-    imag, z = symbols.index(zeros.IMAG), symbols.index(form.z[0])
+    at = components.index(omega)
+    imag, z = symbols.index(zeros.IMAG), symbols.index(form.z[at])
     extra_at = [k for k, s in enumerate(symbols) if s in set(zeros.extra_constants(d))]
     pi_at = symbols.index(zeros.PI)
     rest_at = [k for k in range(len(symbols)) if k not in (0, imag, z, symbols.index(omega), pi_at, *extra_at)]
@@ -89,7 +95,7 @@ def field_form(d: sp.Expr, omega: sp.Symbol) -> FieldForm:
         return ring.from_dict({m: c for m, c in terms.items() if c})
 
     denominators = tuple((convert(f), m) for f, m in form.denominator)
-    return FieldForm(ring, convert(form.numerator), denominators, form.periods[0], symbols[z], omega,
+    return FieldForm(ring, convert(form.numerator), denominators, form.periods[at], symbols[z], omega,
                      tuple(symbols[k] for k in rest_at), zeros.PI)
 
 

@@ -36,12 +36,12 @@ from whitenoise_verify.derivations.sets.exact_set import EVERY_N, Alternative, E
 _SAMPLE = (sp.Rational(3, 7), sp.Rational(355, 113))  # omega, pi where gcd degrees are bounded
 
 
-def _seam(d: sp.Expr, omega: sp.Symbol, n_symbol) -> NSet | None:
+def _seam(d: sp.Expr, omega: sp.Symbol, n_symbol, components=()) -> NSet | None:
     """The N at which d vanishes at omega = 0 as printed (None: at none, or undefined there)."""
     d0 = sp.sympify(d).subs(omega, 0).doit()
     if d0.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
         return None
-    form = algebra.field_form(d0, omega)
+    form = algebra.field_form(d0, omega, components)
     if not form.numerator:
         return EVERY_N
     return _n_content(form, n_symbol)
@@ -182,7 +182,7 @@ def _real_form(g, form: algebra.FieldForm) -> sp.Expr:
     return sp.re(expr) if expr.has(sp.I) else expr
 
 
-def _remainder(form: algebra.FieldForm, n_symbol, h, G_degrees, d, omega, names) -> list:
+def _remainder(form: algebra.FieldForm, n_symbol, h, G_degrees, d, omega, names, components=()) -> list:
     """What P / (h G) adds: nothing, the sets at special N, or a relation between omega and N.
 
     Each coefficient c of P in the other symbols is h G u.  When some u is a constant
@@ -205,17 +205,20 @@ def _remainder(form: algebra.FieldForm, n_symbol, h, G_degrees, d, omega, names)
             special -= set(nsets.positive_integer_roots(algebra.univariate(h, n_symbol)))
         out = []
         for n0 in sorted(special):
-            at = exact_set(d.subs(n_symbol, n0), omega, n_symbol, names)
+            at = exact_set(d.subs(n_symbol, n0), omega, n_symbol, names, components)
             out += [Alternative(a.elements, only(n0)) for a in at.alternatives if a.n.kind == "all"]
         return out
     return [Alternative((Relation(f"{sp.sstr(sp.factor(d))} = 0"),))]
 
 
-def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",)) -> ExactSet:
-    """Where d vanishes, over omega real and N >= 1, every other symbol free (see the module doc)."""
+def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",), components=()) -> ExactSet:
+    """Where d vanishes, over omega real and N >= 1, every other symbol free (see the module doc).
+
+    ``components``: every frequency of d (the torus); the others are then free like the other symbols.
+    """
     d = sp.sympify(d)
-    form = algebra.field_form(d, omega)
-    seam = _seam(d, omega, n_symbol)
+    form = algebra.field_form(d, omega, components)
+    seam = _seam(d, omega, n_symbol, components)
     alternatives, leaves_out = [], []
     if not form.numerator:
         element = ANY if seam == EVERY_N else NONZERO
@@ -247,5 +250,5 @@ def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",
             if found:
                 at_zero = seam is not None and all(seam.holds(n) for n in found)
                 alternatives.append(Alternative((ANY if at_zero else NONZERO,), only(*found)))
-    alternatives += _remainder(form, n_symbol, h, G_degrees, d, omega, names)
+    alternatives += _remainder(form, n_symbol, h, G_degrees, d, omega, names, components)
     return ExactSet.of(alternatives, names, leaves_out)
