@@ -208,7 +208,7 @@ def _remainder(form: algebra.FieldForm, n_symbol, h, G_degrees, d, omega, names,
             at = exact_set(d.subs(n_symbol, n0), omega, n_symbol, names, components)
             out += [Alternative(a.elements, only(n0)) for a in at.alternatives if a.n.kind == "all"]
         return out
-    return [Alternative((Relation(f"{sp.sstr(sp.factor(d))} = 0"),))]
+    return [Alternative((Relation(f"{sp.sstr(d)} = 0"),))]
 
 
 def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",), components=()) -> ExactSet:
