@@ -9,8 +9,7 @@ The names below are imported on first use (PEP 562), so that reading a statement
 SymPy and build every claim first.
 """
 
-import importlib
-
+from whitenoise_verify.derivations._lazy import face
 from whitenoise_verify.derivations.errors import BASES, MOMENTS, InvalidArgument
 
 _QUANTITIES = ("accumulated_residual", "anisotropy", "anisotropy_db", "at_half_integer_omega", "at_integer_omega",
@@ -24,20 +23,7 @@ _NAMES = {
 }
 
 
-def __getattr__(name: str):
-    if name == "sets":
-        return importlib.import_module(f"{__name__}.sets")
-    try:
-        module = _NAMES[name]
-    except KeyError:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_NAMES) | {"sets"})
+__getattr__, __dir__ = face(__name__, {**_NAMES, "sets": None})
 
 
 __all__ = [

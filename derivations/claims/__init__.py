@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+import types
 from functools import cache
 
 from whitenoise_verify.derivations.verdicts import Claim
@@ -38,3 +40,17 @@ def _equation_key(claim: Claim) -> tuple:
 def _in_document_order(registered: tuple[Claim, ...]) -> tuple[Claim, ...]:
     """Sorted by section, then equation number; the declaration order breaks ties."""
     return tuple(sorted(registered, key=_equation_key))
+
+
+class _CallablePackage(types.ModuleType):
+    """``derivations.claims`` names both this package and the function ``claims()``.
+
+    The package face imports its names on first use; once this sub-package is imported,
+    Python binds the name to the package, so the package is made callable as the function.
+    """
+
+    def __call__(self) -> tuple[Claim, ...]:
+        return claims()
+
+
+sys.modules[__name__].__class__ = _CallablePackage

@@ -90,7 +90,8 @@ def _roots_text(roots, digits: int = 6) -> str:
 
 def _roots_words(e: Roots, name: str) -> str:
     if e.period is not None:
-        return (f"{name} in theta + {e.period}Z for theta = {_roots_text(e.roots)} "
+        lattice = "Z" if e.period == 1 else f"{e.period}Z"
+        return (f"{name} in theta + {lattice} for theta = {_roots_text(e.roots)} "
                 f"(the roots in [0, {e.period}) of {e.equation})")
     listed = f"{name} = {_roots_text(e.roots)}" if e.roots else f"no {name}"
     if e.complete:
@@ -161,7 +162,8 @@ def _roots_latex(e: Roots, name: str) -> str:
     lhs, _, rhs = e.equation.partition("=")
     equation = f"{sp.latex(sp.sympify(lhs))} = {sp.latex(sp.sympify(rhs or '0'))}"
     if e.period is not None:
-        return rf"{name} \in \theta + {e.period}\mathbb{{Z}},\ {equation}\ (\theta \approx {_roots_text(e.roots)})"
+        lattice = r"\mathbb{Z}" if e.period == 1 else rf"{e.period}\mathbb{{Z}}"
+        return rf"{name} \in \theta + {lattice},\ {equation}\ (\theta \approx {_roots_text(e.roots)})"
     where = rf"{name} \approx {_roots_text(e.roots)}" if e.roots else r"\emptyset"
     note = "" if e.complete else r"\ \text{(" + e.pattern + ")}"
     return rf"{where}\ \text{{ where }} {equation}{note}"
@@ -177,7 +179,8 @@ def element_latex(e: Element, name: str) -> str:
         return r"\emptyset" if e.nowhere else _class_latex(e, name)
     if isinstance(e, Roots):
         return _roots_latex(e, name)
-    return r"\text{for each } N:\ " + e.equation.replace("*", " ") + r"\ \text{(not solved)}"
+    return (r"\text{at each } N \text{ possibly isolated } " + name
+            + r" \text{ where a relation between } " + name + r" \text{ and } N \text{ holds (not solved)}")
 
 
 def n_latex(kind: str, values: tuple[int, ...]) -> str:

@@ -5,24 +5,13 @@ like the document's, for ``derivations.verdicts.check``.  Needs ``lark``.  Names
 imported on first use: ``statements.grammar`` alone reads a statement without SymPy.
 """
 
-import importlib
+from whitenoise_verify.derivations._lazy import face
 
 _NAMES = {"as_text": "claim", "user_claim": "claim", "MAX_DEPTH": "grammar", "MAX_LENGTH": "grammar",
           "VOCABULARY": "vocabulary", "Context": "vocabulary", "statement_of": "vocabulary"}
 
 
-def __getattr__(name: str):
-    try:
-        module = _NAMES[name]
-    except KeyError:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_NAMES))
+__getattr__, __dir__ = face(__name__, _NAMES)
 
 
 __all__ = ["MAX_DEPTH", "MAX_LENGTH", "VOCABULARY", "Context", "as_text", "statement_of", "user_claim"]
