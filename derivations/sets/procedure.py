@@ -87,11 +87,11 @@ def _irrational_period(w: sp.Poly, Q: int, kept: int) -> int:
 def _equation(expr: sp.Expr) -> str:
     """'cos(2*pi*omega) = 1/3' for a cos(...) + b, else 'expr = 0'."""
     expr = sp.expand(expr)
-    trig = [t for t in sp.Add.make_args(expr) if t.has(sp.cos, sp.sin)]
+    trig = [t for t in sp.Add.make_args(expr) if t.has(sp.cos, sp.sin, sp.sinc)]
     if len(trig) == 1:
         coeff, head = trig[0].as_coeff_Mul()
         rest = sp.expand(expr - trig[0])
-        if not rest.has(sp.cos, sp.sin):
+        if not rest.has(sp.cos, sp.sin, sp.sinc):
             return f"{sp.sstr(head)} = {sp.sstr(-rest / coeff)}"
     return f"{sp.sstr(expr)} = 0"
 
@@ -149,9 +149,9 @@ def _extra_factor(Fall, H, form: algebra.FieldForm):
     return None if rest.degree(0) <= 0 and rest.degree(1) <= 0 else rest
 
 
-def _root_alternative(g, form: algebra.FieldForm, leaves_out: list):
+def _root_alternative(g, form: algebra.FieldForm, leaves_out: list, text: str | None = None):
     found = roots.real_roots(g, 0, 1, 2, form.Q)
-    text = _equation(_real_form(g, form))
+    text = text or _equation(_real_form(g, form))
     if not found.real:
         leaves_out.append(f"the real roots of {text}, a complex equation (not searched)")
         return []
@@ -167,6 +167,22 @@ def _root_alternative(g, form: algebra.FieldForm, leaves_out: list):
         return []
     return [Roots(text, found.roots, None, not found.undecided, "" if not found.undecided else "undecided intervals",
                   found.bound)]
+
+
+def _as_printed(d: sp.Expr, form: algebra.FieldForm, n_symbol, H) -> str | None:
+    """The roots' equation in the statement's own terms (sinc(pi omega)^2 = 1/2), when d is c h(N) g(omega).
+
+    Only when H is trivial and d, divided by its factor in N alone, is free of N and of the
+    other symbols (then its zeros off omega = 0 are exactly the roots' factor's); else None.
+    """
+    if not H.is_ground or len(form.ring.symbols) > 3 + (n_symbol in form.ring.symbols) or sp.count_ops(d) > 200:
+        return None
+    rest = sp.factor_terms(sp.factor(d))
+    _, factors = rest.as_coeff_mul()
+    kept = [f for f in factors if not (f.free_symbols <= {n_symbol})]
+    if len(kept) != 1 or kept[0].has(n_symbol) or kept[0].is_Pow and kept[0].base.free_symbols <= {form.omega}:
+        return None
+    return _equation(kept[0] if not kept[0].is_Pow else kept[0].base)
 
 
 def _real_form(g, form: algebra.FieldForm) -> sp.Expr:
@@ -235,7 +251,8 @@ def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",
     extra = _extra_factor(Fall, H, form) if len(ring.symbols) >= 3 else None
     G_degrees = (H.degree(0), 0)
     if extra is not None:
-        alternatives += [Alternative((e,)) for e in _root_alternative(extra, form, leaves_out)]
+        text = _as_printed(d, form, n_symbol, H)
+        alternatives += [Alternative((e,)) for e in _root_alternative(extra, form, leaves_out, text)]
         G_degrees = (H.degree(0) + extra.degree(0), extra.degree(1))
     if seam is not None:
         alternatives.append(Alternative((ZERO,), seam))
