@@ -71,6 +71,7 @@ class Outcome:
     latex: dict
     seconds: float
     expected: dict = field(default_factory=dict)
+    within_precision: list | None = None  # with --precision: where |lhs - rhs| is within it, exactly
 
     def where(self) -> str:
         return f"{'torus, ' if self.torus else ''}{self.basis} basis"
@@ -167,7 +168,8 @@ def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: d
         understood=as_text(claim.statement), verdict=verdict.verdict, reason=verdict.reason,
         holds_under=tuple(verdict.holds_under), holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
         holds_on_text=verdict.holds_on, latex=forms,
-        seconds=time.perf_counter() - start, expected=expected or {})
+        seconds=time.perf_counter() - start, expected=expected or {},
+        within_precision=verdict.within_precision.json if verdict.within_precision is not None else None)
 
 
 def _statement_text(outcome: Outcome) -> str:
