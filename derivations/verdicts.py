@@ -10,6 +10,7 @@ states for the claim, if it states one.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Callable
@@ -146,9 +147,10 @@ def _evaluate(expr: sp.Expr, point: dict) -> complex | None:
         return complex("nan")
     if e.free_symbols:
         return None
-    f = sp.lambdify((), e, modules=zeros._MODULES)
+    euler = sp.Dummy("e")  # the cmath printer knows no e: it is passed in as a number
+    f = sp.lambdify((euler,), e.subs(sp.E, euler), modules=zeros._MODULES)
     try:
-        return complex(f())
+        return complex(f(math.e))
     except (ZeroDivisionError, ValueError, OverflowError):
         return complex("nan")
 

@@ -188,7 +188,8 @@ class _Unsupported(Exception):
     """An expression the ring conversion does not cover (it is then left unproved)."""
 
 
-Unsupported, IMAG, PI = _Unsupported, _IMAG, _PI  # for the complete procedure (``sets.algebra``)
+_E = sp.Dummy("e")  # Euler's e: a generator of its own, as if independent of pi (Schanuel's conjecture)
+Unsupported, IMAG, PI, E = _Unsupported, _IMAG, _PI, _E  # for the complete procedure (``sets.algebra``)
 
 
 def extra_constants(d: sp.Expr) -> list:
@@ -203,7 +204,7 @@ def z_form(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> ZForm:
     periods = _phase_periods(d, components)
     z = tuple(sp.Dummy(f"z{k}") for k in range(len(components)))
     fixed = [_ZETA, _IMAG, *z, *components]
-    others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key)
+    others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key) + ([_E] if d.has(sp.E) else [])
     extra = extra_constants(d)
     ring = sp.polys.rings.PolyRing([*fixed, *others, _PI, *extra], sp.QQ, sp.polys.orderings.lex)
     top, factors = _Converter(ring, components, z, periods, extra).fraction(d)
@@ -250,6 +251,10 @@ class _Converter:
             return self.gen[e], {}
         if e == sp.pi:
             return self.gen[_PI], {}
+        if e == sp.E:
+            return self.gen[_E], {}
+        if isinstance(e, sp.exp) and e.args[0].is_Integer:  # e^k
+            return self.fraction(sp.Pow(sp.E, e.args[0], evaluate=False))
         if e == sp.I:
             return self.gen[_IMAG], {}
         if e.is_Add:

@@ -288,3 +288,30 @@ def test_a_set_reads_back_from_its_own_json():
         _, found = _set_of(text)
         again = ExactSet.from_json(found.json)
         assert again == found and again.json == found.json and again.words == found.words
+
+
+def test_a_rational_isolated_root_is_exact_and_endless_roots_say_so():
+    _, line = _set_of("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + omega - 1/2")
+    assert line.json == [[{"equation": "1/2 - omega = 0", "roots": [[0.5, 0.5]], "period": None, "complete": True}]]
+    assert line.contains(Fraction(1, 2), 4) and line.contains(Fraction(1, 3), 4) is False
+    # omega cos(pi omega) = 1: the top coefficient cos(pi omega) vanishes on the circle, so roots go on
+    # forever; those in |omega| <= 10 are listed (omega = -1 exactly), and the set says it is not complete.
+    _, endless = _set_of("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + cos(pi*omega)*omega - 1")
+    (element,) = endless.alternatives[0].elements
+    assert not element.complete and "more may lie beyond" in element.pattern
+    assert endless.contains(-1, 3) and endless.contains(Fraction(1, 3), 3) is False
+    assert endless.contains(Fraction(41, 2), 3) is None  # beyond the window: not decided
+    for lo, hi in element.roots:
+        mid = (lo + hi) / 2
+        value = mpmath.mpf(mid.numerator) / mid.denominator
+        assert abs(value * mpmath.cos(mpmath.pi * value) - 1) < 1e-10
+    grid = [mpmath.mpf(k) / 256 for k in range(-10 * 256, 10 * 256 + 1)]
+    values = [w * mpmath.cos(mpmath.pi * w) - 1 for w in grid]
+    changes = sum(1 for u, v in zip(values, values[1:]) if u * v < 0) + sum(1 for v in values if v == 0)
+    assert changes == len(element.roots)  # the exact root -1 is a grid point: counted once
+
+
+def test_e_is_kept_apart_from_pi_and_the_set_says_on_what_assumption():
+    verdict, found = _set_of("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + e*cos(pi*omega) - e")
+    assert found.words == "omega an even integer" and not found.complete
+    assert "Schanuel" in verdict.reason

@@ -103,7 +103,7 @@ class Roots:
     period: int | None = None
     complete: bool = True
     pattern: str = ""
-    bound: Fraction | None = None  # |omega| <= bound holds every root (isolated roots, complete)
+    bound: Fraction | None = None  # complete: every root has |omega| <= bound; else the roots are listed there
 
     def as_json(self) -> dict:
         out = {"equation": self.equation, "roots": [list(_outward(lo, hi)) for lo, hi in self.roots],
@@ -128,7 +128,8 @@ class Roots:
                 return True
             elif self.period is not None and not exact and x + self.period <= hi + slack and x + self.period >= lo - slack:
                 return True
-        return False if self.complete else None
+        inside = self.complete or (self.period is None and self.bound is not None and abs(x) <= self.bound)
+        return False if inside else None
 
 
 @dataclass(frozen=True)

@@ -157,16 +157,51 @@ def _root_alternative(g, form: algebra.FieldForm, leaves_out: list, text: str | 
         return []
     if found.undecided:
         leaves_out.append(f"{len(found.undecided)} interval(s) near a root of {text} not decided")
+    found_roots = tuple(_exact_if_rational(g, iv, form.Q) for iv in found.roots)
+    found = roots.RootSearch(found_roots, found.undecided, found.bound, found.period, found.real)
     if found.period is not None:
         return [Roots(text, found.roots, found.period)] if found.roots else []
     if found.bound is None:
         pattern = (f"roots listed for |omega| <= {roots.WINDOW}; more may lie beyond, where the leading "
                    "coefficient in omega vanishes on the unit circle")
-        return [Roots(text, found.roots, None, False, pattern)]
+        return [Roots(text, found.roots, None, False, pattern, Fraction(roots.WINDOW))]
     if not found.roots:
         return []
     return [Roots(text, found.roots, None, not found.undecided, "" if not found.undecided else "undecided intervals",
                   found.bound)]
+
+
+def _simplest_between(lo: Fraction, hi: Fraction) -> Fraction:
+    """The rational of smallest denominator in [lo, hi] (Stern-Brocot)."""
+    floor = math.floor(lo)
+    if floor + 1 <= hi or floor == lo:
+        return Fraction(floor if floor == lo else floor + 1)
+    inverse = _simplest_between(1 / (hi - floor), 1 / (lo - floor))
+    return floor + 1 / inverse
+
+
+def _exact_if_rational(g, interval, Q: int):
+    """(r, r) when the certified interval's root is a rational r (decided exactly), else the interval.
+
+    At omega = r, z = exp(i pi r / Q) is a root of unity: g vanishes there exactly when every
+    coefficient of pi in g(z, r, pi) vanishes at it (pi is transcendental), decided by ``cyclotomic``.
+    """
+    lo, hi = interval
+    if lo == hi:
+        return interval
+    r = _simplest_between(lo, hi)
+    if r.denominator > 10**4:
+        return interval
+    at = g.subs(g.ring.gens[1], sp.Rational(r.numerator, r.denominator))
+    h = algebra.gcd_all(algebra.split(at, (0,)))
+    if h is None:
+        return (r, r)
+    if h.is_ground:
+        return interval
+    turn = (r / (2 * Q)) % 1
+    if (turn.numerator, turn.denominator) in set(cyclotomic.circle_roots(algebra.univariate(h, g.ring.symbols[0])).unity):
+        return (r, r)
+    return interval
 
 
 def _as_printed(d: sp.Expr, form: algebra.FieldForm, n_symbol, H) -> str | None:
@@ -268,4 +303,7 @@ def exact_set(d: sp.Expr, omega: sp.Symbol, n_symbol: sp.Symbol, names=("omega",
                 at_zero = seam is not None and all(seam.holds(n) for n in found)
                 alternatives.append(Alternative((ANY if at_zero else NONZERO,), only(*found)))
     alternatives += _remainder(form, n_symbol, h, G_degrees, d, omega, names, components)
+    if zeros.E in ring.symbols:
+        leaves_out.append("points where a relation between e and pi would be needed (e is taken as algebraically "
+                          "independent of pi, which is Schanuel's conjecture, unproved)")
     return ExactSet.of(alternatives, names, leaves_out)

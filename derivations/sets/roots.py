@@ -141,10 +141,14 @@ def _split(a: Fraction, b: Fraction) -> Fraction:
 
 
 def _refine(F: _Real, a: Fraction, b: Fraction, sign_a: int, width: Fraction = Fraction(1, 2**52)):
+    """Bisection on the sign; a point where the sign is undecided (an exact root, often) is stepped off."""
     while b - a > width:
-        mid = (a + b) / 2
-        s = _sign(F, mid)
-        if s == 0:
+        for share in (Fraction(1, 2), Fraction(33, 64), Fraction(29, 64)):
+            mid = a + (b - a) * share
+            s = _sign(F, mid)
+            if s:
+                break
+        else:
             break
         a, b = (mid, b) if s == sign_a else (a, mid)
     return a, b
