@@ -315,3 +315,19 @@ def test_e_is_kept_apart_from_pi_and_the_set_says_on_what_assumption():
     verdict, found = _set_of("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + e*cos(pi*omega) - e")
     assert found.words == "omega an even integer" and not found.complete
     assert "Schanuel" in verdict.reason
+
+
+def test_the_set_object_validates_its_arguments_and_reads_floats_exactly():
+    from whitenoise_verify.derivations.errors import InvalidArgument
+
+    quarters = sets.FrequencySet(((sets.classes(4, (0, 1, 3)),),))
+    assert quarters.contains(0.25) and quarters.contains(sp.Rational(5, 4)) and not quarters.contains(0.3)
+    assert not quarters.contains(sp.sqrt(2) / 4) and not quarters.contains(0)
+    assert sets.FrequencySet(((sets.ANY,),)).contains(sp.pi) and sets.FrequencySet(()).nowhere
+    assert str(quarters) == quarters.words and not quarters.everywhere
+    with pytest.raises(InvalidArgument, match="N=0 must be an integer >= 1"):
+        quarters.contains(1, 0)
+    with pytest.raises(InvalidArgument, match="has 2 components"):
+        quarters.contains((1, 2))
+    with pytest.raises(InvalidArgument, match="finite real"):
+        quarters.contains(float("nan"))

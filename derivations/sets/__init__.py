@@ -18,11 +18,13 @@ where a statement holds, and inequalities in N), ``procedure`` (all of it togeth
 
 from whitenoise_verify.derivations.sets.elements import (ANY, NONNEGATIVE, NONZERO, ZERO, Classes, Element, Relation,
     Roots, classes, contains, element_contains, integers, union)
-from whitenoise_verify.derivations.sets.exact_set import (EVERY_N, Alternative, ExactSet, NSet, alternative, as_json,
+from whitenoise_verify.derivations.sets.exact_set import (EVERY_N, Alternative, ExactSet, FrequencySet, NSet,
+    alternative, as_json,
     covers, everywhere, from_json, latex, member, only, same_set, simplify, within, words)
 from whitenoise_verify.derivations.sets.words import element_latex, element_words
 
-__all__ = ["ANY", "EVERY_N", "NONNEGATIVE", "NONZERO", "ZERO", "Alternative", "Classes", "Element", "ExactSet", "NSet",
+__all__ = ["ANY", "EVERY_N", "NONNEGATIVE", "NONZERO", "ZERO", "Alternative", "Classes", "Element", "ExactSet",
+           "FrequencySet", "NSet",
            "Relation", "Roots", "alternative", "as_json", "classes", "contains", "covers", "element_contains",
            "element_latex", "element_words", "everywhere", "from_json", "integers", "latex", "member", "only",
            "same_set", "simplify", "union", "within", "words"]

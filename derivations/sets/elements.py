@@ -60,6 +60,8 @@ class Classes:
             return self.zero
         if self.sign == NONNEGATIVE and value < 0:
             return False
+        if isinstance(value, float):
+            value = Fraction(value)  # a float is its exact binary value (0.25 is 1/4; 0.3 is not 3/10)
         if not isinstance(value, (int, Fraction)):
             return False  # a residue class holds only rationals
         scaled = Fraction(value) * self.q
@@ -116,7 +118,7 @@ class Roots:
         """A float within FLOAT_NEAR (relative) of a root's certified interval is taken as that root; an
         exact rational only an exact rational root.  None where the set is not complete and no root is near."""
         exact = isinstance(value, (int, Fraction))
-        x = Fraction(value) if exact else Fraction(float(value))
+        x = Fraction(value) if exact else Fraction(float(value))  # a float or an exact SymPy irrational
         slack = Fraction(0) if exact else Fraction(FLOAT_NEAR) * max(1, abs(x))
         if self.period is not None:
             x = x % self.period

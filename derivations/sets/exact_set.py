@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import combinations
 
+from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.sets import words as _words
 from whitenoise_verify.derivations.sets.elements import (ANY, NONZERO, Classes, Element, Relation, Roots, contains,
     element_contains, element_from_json, sort_key, union)
@@ -207,7 +208,13 @@ class ExactSet:
         N=None asks whether it holds there for every N >= 1.  None: the set does not
         decide (a relation between omega and N, or roots it does not list).
         """
-        point = omega if isinstance(omega, tuple) else (omega,)
+        if N is not None and (isinstance(N, bool) or not isinstance(N, int) or not N >= 1):
+            raise InvalidArgument(f"N={N!r} must be an integer >= 1")
+        point = tuple(omega) if isinstance(omega, (tuple, list)) else (omega,)
+        if len(point) != len(self.names):
+            raise InvalidArgument(f"omega={omega!r} has {len(point)} components; this set has {len(self.names)} "
+                                  f"({', '.join(self.names)})")
+        point = tuple(_point_value(v) for v in point)
         unknown = False
         for a in self.alternatives:
             if N is None and a.n.kind != "all":
@@ -221,11 +228,45 @@ class ExactSet:
             unknown |= any(x is None for x in answers) and not any(x is False for x in answers)
         return None if unknown else False
 
+    @property
+    def everywhere(self) -> bool:
+        return everywhere(self.alternatives)
+
+    @property
+    def nowhere(self) -> bool:
+        return not self.alternatives
+
+    def __str__(self) -> str:
+        return self.words
+
     def __eq__(self, other) -> bool:
         return isinstance(other, ExactSet) and same_set(self, other)
 
     def __hash__(self) -> int:
         return hash(len(self.alternatives))
+
+
+def FrequencySet(alternatives, names: tuple[str, ...] = ("omega",)) -> ExactSet:
+    """The set of the given alternatives (tuples of elements, or ``Alternative``), as an ``ExactSet``."""
+    return ExactSet.of(alternatives, names)
+
+
+def _point_value(value):
+    """A point's value as the elements take it: int, Fraction, float, or an exact SymPy irrational."""
+    if isinstance(value, bool):
+        raise InvalidArgument(f"omega={value!r} is a bool, not a number")
+    if isinstance(value, (int, Fraction)):
+        return value
+    if isinstance(value, float):
+        if value != value or abs(value) == float("inf"):
+            raise InvalidArgument(f"omega={value!r} must be a finite real number")
+        return value
+    rational = getattr(value, "is_rational", None)
+    if rational:
+        return Fraction(int(value.p), int(value.q))
+    if rational is False and getattr(value, "is_extended_real", None):
+        return value  # an exact irrational: in no residue class, and not 0
+    raise InvalidArgument(f"omega={value!r}: cannot decide whether it is a rational real number")
 
 
 def _relation_at(e: Relation, point, n) -> bool | None:
@@ -321,5 +362,5 @@ def from_json(data) -> tuple[Alternative, ...]:
     return ExactSet.from_json(data).alternatives
 
 
-__all__ = ["ANY", "EVERY_N", "NONZERO", "Alternative", "ExactSet", "NSet", "alternative", "as_json", "covers",
+__all__ = ["ANY", "EVERY_N", "NONZERO", "Alternative", "ExactSet", "FrequencySet", "NSet", "alternative", "as_json", "covers",
            "everywhere", "from_json", "latex", "member", "only", "same_set", "simplify", "within", "words"]
