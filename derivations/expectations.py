@@ -9,10 +9,9 @@ are mappings with any of the keys ``verdict`` (one of ``verdicts.VERDICTS``),
 JSON, as ``holds_exactly_on`` carries it); only the keys the expectation has are
 compared.
 
-Today a verdict and a condition compare as text, and two sets compare as JSON once
-the union's alternatives are put in one order (a union has no order; the components
-inside an alternative do).  Comparing sets by meaning, and parsing a condition into
-a set, changes ``_same_set`` and ``_same_condition`` here and nothing else.
+A verdict compares as text; two sets compare by meaning (``sets.same_set``: the same
+union of classes, roots and N-sets whatever their order or spelling, certified root
+intervals by overlap); a condition is read into a set and compared the same way.
 """
 
 from __future__ import annotations
@@ -79,7 +78,13 @@ def _same_condition(recorded, computed) -> bool:
 
 
 def _same_set(recorded, computed) -> bool:
-    return canonical_set(recorded) == canonical_set(computed)
+    """By meaning (``sets.same_set``): the same union of classes, roots and N-sets, in any order or spelling."""
+    from whitenoise_verify.derivations.sets import ExactSet, same_set
+
+    try:
+        return same_set(ExactSet.from_json(recorded), ExactSet.from_json(computed))
+    except (KeyError, TypeError, ValueError, AssertionError):  # not a set at all: only the same JSON is the same
+        return canonical_set(recorded) == canonical_set(computed)
 
 
 def canonical_set(value):
@@ -109,7 +114,7 @@ def check_set(value: object, name: str = "expected_set") -> list:
     if not isinstance(value, list) or not all(isinstance(a, (list, dict)) for a in value):
         raise InvalidArgument(f"{name}={_show(value)} is not a set: a list of alternatives such as {example}")
     try:
-        sets.from_json(value)
+        sets.ExactSet.from_json(value)
     # from_json reads by indexing and Classes checks its residues with assert: these are its refusals.
     except (KeyError, TypeError, ValueError, AssertionError):
         raise InvalidArgument(f"{name}={_show(value)} is not a set in the output's JSON format, "

@@ -105,6 +105,7 @@ class Outcome:
     latex: dict
     seconds: float
     expected: dict = field(default_factory=dict)
+    within_precision: list | None = None  # with --precision: where |lhs - rhs| is within it, exactly
 
     def where(self) -> str:
         return f"{'torus, ' if self.torus else ''}{self.basis} basis"
@@ -167,7 +168,11 @@ def _check_precision(precision: object) -> float | None:
 
 def claim_of(text: str, basis: str, torus: bool, id: str = "user", precision: float | None = None):
     """Read the statement (an InvalidArgument if it cannot be), as the Claim the checker takes."""
-    from whitenoise_verify.derivations.statements import user_claim
+    from whitenoise_verify.derivations.statements import grammar
+
+    # The grammar alone first (lark, no SymPy): a statement that does not parse answers at once.
+    grammar.parse_tree(grammar.suite_marks(grammar.check_bounds(text))[0])
+    from whitenoise_verify.derivations.statements.claim import user_claim
 
     claim = user_claim(text, _check_basis(basis), torus, id=id)
     precision = _check_precision(precision)
@@ -206,7 +211,8 @@ def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: d
         understood=as_text(claim.statement), verdict=verdict.verdict, reason=verdict.reason,
         holds_under=tuple(verdict.holds_under), holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
         holds_on_text=verdict.holds_on, latex=forms,
-        seconds=time.perf_counter() - start, expected=expected or {})
+        seconds=time.perf_counter() - start, expected=expected or {},
+        within_precision=verdict.within_precision.json if verdict.within_precision is not None else None)
 
 
 def _statement_text(outcome: Outcome) -> str:

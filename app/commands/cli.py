@@ -66,10 +66,16 @@ def checked_rows(desc: str = "symbolic") -> list:
         return rows(tick=bar.update)
 
 
-def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, wide: bool = False) -> int:
+def run_symbolic(as_json: bool, verbose: bool = False, markdown: bool = False, wide: bool = False,
+                 record: bool = False) -> int:
     from whitenoise_verify.commands import symbolic_report
 
     table = checked_rows()
+    if record:
+        from whitenoise_verify.derivations.report import record as write_record
+
+        print(f"wrote the {len(table)} verdicts to {write_record(table)}")
+        return EXIT_OK
     if as_json:
         print(identity.dumps([r.as_json() for r in table], indent=2))
     elif markdown:
@@ -206,6 +212,8 @@ def parser() -> argparse.ArgumentParser:
     sym = sub.add_parser("symbolic", help="check every claim of the document symbolically")
     sym.add_argument("--json", action="store_true", help="print the claims and verdicts as JSON")
     sym.add_argument("--markdown", action="store_true", help="print the verdict table as the README shows it")
+    sym.add_argument("--record", action="store_true",
+                     help="after reviewing every change: write the verdicts as the new record (expected_verdicts.json)")
     sym.add_argument("--verbose", action="store_true", default=argparse.SUPPRESS,
                      help="after the summary table, each claim's statement, rebuilt form and reason")
     sym.add_argument("--wide", action="store_true", default=argparse.SUPPRESS,
@@ -297,7 +305,8 @@ def run_everything(verbose: bool = False, wide: bool = False) -> int:
 
 
 _COMMANDS = {
-    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown, getattr(a, "wide", False)),
+    "symbolic": lambda a: run_symbolic(a.json, getattr(a, "verbose", False), a.markdown, getattr(a, "wide", False),
+                                       getattr(a, "record", False)),
     "montecarlo": montecarlo_command.run,
     "latex": lambda a: run_latex(a.directory, a.pdf, a.tags),
     "plot": lambda a: run_plot(a.directory, a.seed, a.n_samples, a.runs_k, a.dpi, tuple(a.formats or ("png", "pdf"))),
