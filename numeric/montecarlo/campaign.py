@@ -325,6 +325,15 @@ def holm(checks: list[Check], alpha: float = ALPHA) -> list[Check]:
     return [replace(c, rejected=r) for c, r in zip(checks, rejected)]
 
 
+def _same_on_the_pool(claim_id: str, basis: str, n_samples: int) -> bool:
+    """Whether the value a statement gives is one number on every pooled frequency, so that the pooled
+    estimate tests it.  "The same radial mean" gives the complex mean, which is 1 at integers but not at
+    the odd half-integers the real basis also pools: there it is checked at points only."""
+    pool = (1.0, 2.0, 3.0) if basis == "complex" else (0.5, 1.0, 1.5, 2.0)
+    values = [_value(_printed(claim_id), n_samples, w) for w in pool]
+    return max(values) - min(values) <= 1e-12 * (1 + abs(values[0]))
+
+
 def _pooled_checks(pooled, n_samples: int) -> list[Check]:
     """Exact forms and the document's statements where E[P], E[P^2], Var P are the same at every pooled omega."""
     checks = []
@@ -337,7 +346,7 @@ def _pooled_checks(pooled, n_samples: int) -> list[Check]:
             checks.append(Check("pooled", label, quantity, basis, n_samples, None, exact, exact, est, se,
                                 runs=result.runs, where=result.where))
         for claim_id, claim_basis, quantity in POOLED_DOCUMENT:
-            if claim_basis != basis:
+            if claim_basis != basis or not _same_on_the_pool(claim_id, basis, n_samples):
                 continue
             field, se_field, _ = QUANTITIES[quantity]
             exact = _value(exact_expression(quantity, basis), n_samples, 1.0)
