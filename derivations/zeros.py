@@ -198,13 +198,18 @@ def extra_constants(d: sp.Expr) -> list:
                   key=sp.default_sort_key)
 
 
+def _has_e(d: sp.Expr) -> bool:
+    """Whether d holds Euler's e: as E itself or as e^k, which SymPy keeps as exp(k) (exp(710))."""
+    return d.has(sp.E) or any(f.args[0].is_Integer for f in d.atoms(sp.exp))
+
+
 def z_form(d: sp.Expr, components: tuple[sp.Symbol, ...]) -> ZForm:
     """d as numerator / (product of denominator factors), built by ring arithmetic, no expansion."""
     d = _opaque(sp.sympify(d))
     periods = _phase_periods(d, components)
     z = tuple(sp.Dummy(f"z{k}") for k in range(len(components)))
     fixed = [_ZETA, _IMAG, *z, *components]
-    others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key) + ([_E] if d.has(sp.E) else [])
+    others = sorted(d.free_symbols - set(fixed), key=sp.default_sort_key) + ([_E] if _has_e(d) else [])
     extra = extra_constants(d)
     ring = sp.polys.rings.PolyRing([*fixed, *others, _PI, *extra], sp.QQ, sp.polys.orderings.lex)
     top, factors = _Converter(ring, components, z, periods, extra).fraction(d)

@@ -12,8 +12,7 @@ from contextlib import contextmanager, redirect_stderr, redirect_stdout
 
 import numpy as np
 import pytest
-import sympy as sp
-from hypothesis import assume, given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from whitenoise_verify.commands.cli import main
@@ -104,13 +103,10 @@ def plausible(depth: int = 2):
 @settings(max_examples=12)
 @given(text=st.one_of(st.tuples(plausible(), plausible()).map(lambda t: f"{t[0]} = {t[1]}"),
                       st.tuples(expressions(2), expressions(2)).map(lambda t: f"{t[0]} = {t[1]}")))
+@example("0 = e").via("Euler's e, once exit 4 in derivations/zeros.py")
+@example("E[P] = e^2").via("e^k, which SymPy keeps as exp(k)")
+@example("E[P] = exp(710)").via("beyond float64")
 def test_checking_any_statement_ends_0_1_2_or_3_never_4(text):
-    # Known, left to the owner of derivations/zeros.py (being rewritten for issue 17): a statement holding the
-    # constant e (``0 = e``, ``E[P] = exp(1)``) ends in exit 4 there, as lambdify's cmath printer has no E.
-    try:
-        assume(not user_claim(text).statement.has(sp.E))
-    except InvalidArgument:
-        pass  # refused before the checker: exit 2, checked below like any other
     with bounded(120), captured() as (_, stderr):
         code = main(["check", text, "--time-limit", "60"])
     err = stderr.getvalue()
