@@ -398,7 +398,9 @@ def check(claim: Claim) -> Verdict:
                 if within is not None and within.alternatives:
                     reason += f"; within it exactly for {within.words} (elsewhere a region, not described)"
                 return Verdict(claim.id, ROUNDED, reason, (where,), **record)
-    return Verdict(claim.id, FALSE, f"holds nowhere, exactly or in a limit ({tried}){fails}", (), **record)
+    # A relation between omega and N is not a condition, but its points are not "nowhere".
+    where = f"under no condition and in no limit; exactly: {words}" if exact_set else "nowhere, exactly or in a limit"
+    return Verdict(claim.id, FALSE, f"holds {where} ({tried}){fails}", (), **record)
 
 
 def _within_precision(claim: Claim, d: sp.Expr) -> sets.ExactSet | None:

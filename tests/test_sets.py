@@ -125,6 +125,19 @@ def test_no_reason_says_only_about_an_exact_set():
         assert "holds exactly only" not in reason and "otherwise only" not in reason, claim.id
 
 
+def test_a_statement_holding_only_on_a_relation_is_never_said_to_hold_nowhere():
+    # E[P] = 3/2 is (N - 1) sinc^2(pi omega) = 1/2: no condition, but at N = 2 it holds at the
+    # root of sinc^2(pi omega) = 1/2 (found here by mpmath, independently), so "nowhere" would be false.
+    root = mpmath.findroot(lambda w: mpmath.sinc(mpmath.pi * w) ** 2 - mpmath.mpf(1) / 2, 0.44)
+    assert abs(1 + (2 - 1) * mpmath.sinc(mpmath.pi * root) ** 2 - 1.5) < 1e-20 and 0.44 < root < 0.45
+    from whitenoise_verify.derivations.statements import user_claim
+
+    verdict = check(user_claim("E[P] = 3/2"))
+    assert verdict.verdict == "false as written" and "nowhere" not in verdict.reason
+    assert "exactly: at each N possibly isolated omega where a relation between omega and N holds" in verdict.reason
+    assert "holds nowhere" in check(user_claim("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + 1")).reason  # d = 1
+
+
 def test_omega_zero_is_its_own_seam():
     # Eq. 6 is 0/0 at omega = 0 as printed: the set is "omega != 0", not "every omega".
     assert check(CLAIMS["eq6"]).holds_exactly_on == (sets.Alternative((NONZERO,)),)
