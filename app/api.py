@@ -60,10 +60,11 @@ class CheckResult:
         """The set in words, e.g. 'omega a nonzero integer'."""
         return self.set.words
 
-    def contains(self, omega, N: int = 1) -> bool:
+    def contains(self, omega, N: int = 1) -> bool | None:
         """Whether the statement holds exactly at omega (one value per component: a pair on the torus) and N.
 
         Each value is read as ``exact`` reads omega: an int, a Fraction, a SymPy number or text.
+        None where the set does not decide (a relation between omega and N it could not evaluate there).
         """
         from whitenoise_verify.derivations.values import exact_number
 
@@ -107,10 +108,12 @@ def check(statement, basis: str = "complex", *, torus: bool = False, precision: 
     >>> r = check("Var[P] = 1 - 1/N")
     >>> r.verdict
     'exact under condition'
-    >>> r.set.words, r.set.json
-    ('omega a nonzero integer', [[{'q': 1, 'r': [0], 'zero': False}]])
-    >>> r.contains(3, N=64), r.contains("1/2", N=64)
-    (True, False)
+    >>> r.set.words
+    'N = 1 (omega any real); or omega a nonzero integer; or at each N possibly isolated omega where a relation between omega and N holds (not solved)'
+    >>> r.set.json[:2]
+    [{'omega': ['any'], 'N': {'only': [1]}}, [{'q': 1, 'r': [0], 'zero': False}]]
+    >>> r.contains(3, N=64), r.contains("1/2", N=64), r.contains("3/10", N=1)
+    (True, False, True)
     >>> check("E[P] = 1 + (N-1)*sinc(pi*omega)^2").verdict
     'exact'
     """

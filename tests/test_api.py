@@ -144,13 +144,22 @@ def test_exact_value_prints_its_digits():
 
 def test_check_gives_the_verdict_its_set_and_both_exact_sides():
     result = check("Var[P] = 1 - 1/N")
-    assert result.verdict == "exact under condition" and result.set.words == "omega a nonzero integer"
-    assert result.set.json == [[{"q": 1, "r": [0], "zero": False}]]
-    assert result.set.latex.startswith(r"\omega \in")
+    # N = 1 for every omega (Var = 0 = 1 - 1/1), omega a nonzero integer (the samples' phases are
+    # uniform), and what is not solved said as such: a relation between omega and N.
+    assert result.verdict == "exact under condition"
+    assert result.set.words == ("N = 1 (omega any real); or omega a nonzero integer; or at each N possibly isolated "
+                                "omega where a relation between omega and N holds (not solved)")
+    *conditions, (relation,) = result.set.json
+    assert conditions == [{"omega": ["any"], "N": {"only": [1]}}, [{"q": 1, "r": [0], "zero": False}]]
+    assert relation["complete"] is False and relation["roots"] == [] and relation["period"] is None
+    assert relation["pattern"].startswith("a relation between omega and N")
+    assert result.set.latex.startswith(r"\omega \in \mathbb{R},\ N = 1")
     assert sp.simplify(result.rhs - (1 - 1 / N_symbol)) == 0
     assert result.lhs.has(sp.sinc) and "Var[P] = 1 - 1/N" in str(result)
     assert result.contains(3, 64) and result.contains(Fraction(-2), 1) and result.contains("2.0", 5)
-    assert not result.contains(0, 64) and not result.contains("1/2", 64) and not result.contains("sqrt(2)", 64)
+    assert result.contains("3/10", 1) and not result.contains("3/10", 4)  # 0.194772 != 3/4 there
+    assert not result.contains(0, 64) and not result.contains("1/2", 64)
+    assert result.contains("sqrt(2)", 64) is not True  # the relation is evaluated at rational points only
     assert json.loads(json.dumps(result.as_json()))["holds_exactly_on"] == result.set.json
 
 
@@ -178,7 +187,9 @@ def test_check_on_the_torus_and_of_a_document_claim():
 
 
 def test_check_reads_latex_and_honours_the_precision():
-    assert check(r"\operatorname{Var}[P(\omega)] = 2 - \frac{3}{2N}", "real").set.words == "2 omega a nonzero integer"
+    real = check(r"\operatorname{Var}[P(\omega)] = 2 - \frac{3}{2N}", "real").set
+    assert real.words.startswith("2 omega a nonzero integer or at each N possibly isolated omega where a relation")
+    assert real.json[0] == [{"q": 2, "r": [0, 1], "zero": False}] and len(real.json) == 2
     assert check("10*log10(A_10) = -7", "real", precision=0.5).verdict == "rounded"
 
 
