@@ -1,8 +1,9 @@
 """``check STATEMENT --expect VERDICT [--expect-set SET]``: exit codes for one statement, and the one comparison.
 
-The verdicts and sets expected here are the README's ("What it finds"), typed in as
-references: Var P = 1 - 1/N holds exactly at nonzero integer omega; on the torus
-E[P] = 1 holds where one component is a nonzero integer; E[P] = 2 holds nowhere.
+The verdicts and sets expected here are worked out by hand and typed in as references:
+E[P] = 1 + (N-1) sinc^2(pi omega) = 1 holds at N = 1 (every omega) and where sinc(pi omega) = 0,
+omega a nonzero integer; on the torus, where sinc(pi omega_1) sinc(pi omega_2) = 0 or N = 1;
+E[P] = 2 + (N-1) sinc^2(pi omega) is off by 1 everywhere, so it holds nowhere.
 """
 
 import doctest
@@ -14,8 +15,9 @@ from whitenoise_verify.commands.cli import main
 from whitenoise_verify.derivations import expectations
 from whitenoise_verify.derivations.expectations import Difference, compare
 
-NONZERO_INTEGERS = '[[{"q": 1, "r": [0], "zero": false}]]'
 Z = {"q": 1, "r": [0], "zero": False}
+MEAN_IS_ONE = json.dumps([{"omega": ["any"], "N": {"only": [1]}}, [Z]])  # where E[P] = 1
+OFF_BY_ONE = "E[P] = 2 + (N-1)*sinc(pi*omega)^2"
 
 
 def _run(capsys, *argv):
@@ -30,7 +32,7 @@ def _one_line_error(code, out, err, code_wanted=2):
 
 
 def test_a_matching_verdict_and_set_exit_0(capsys):
-    code, out, _ = _run(capsys, "Var[P] = 1 - 1/N", "--expect", "exact under condition", "--expect-set", NONZERO_INTEGERS)
+    code, out, _ = _run(capsys, "E[P] = 1", "--expect", "exact under condition", "--expect-set", MEAN_IS_ONE)
     assert code == 0 and "expected    met" in out
 
 
@@ -41,31 +43,31 @@ def test_a_different_verdict_exits_1_saying_recorded_and_now(capsys):
 
 
 def test_a_different_set_exits_1_even_when_the_verdict_matches(capsys):
-    code, out, _ = _run(capsys, "Var[P] = 1 - 1/N", "--expect", "exact under condition", "--expect-set", '[["any"]]',
+    code, out, _ = _run(capsys, "E[P] = 1", "--expect", "exact under condition", "--expect-set", '[["any"]]',
                         "--json")
     result = json.loads(out)
     assert code == 1 and result["changes"] == [
-        'set: recorded [["any"]], now [[{"q": 1, "r": [0], "zero": false}]]']
+        'set: recorded [["any"]], now [{"N": {"only": [1]}, "omega": ["any"]}, [{"q": 1, "r": [0], "zero": false}]]']
     assert result["expected"] == {"expected_verdict": "exact under condition", "expected_set": [["any"]]}
 
 
 def test_the_union_s_order_does_not_matter_but_the_components_order_does(capsys):
-    both = [["any", Z], [Z, "any"]]
+    whole = [{"omega": ["any", "any"], "N": {"only": [1]}}, ["any", Z], [Z, "any"]]
     code, _, _ = _run(capsys, "E[P] = 1", "--torus", "--expect", "exact under condition",
-                      "--expect-set", json.dumps(both[::-1]))
+                      "--expect-set", json.dumps(whole[::-1]))
     assert code == 0
     code, _, _ = _run(capsys, "E[P] = 1", "--torus", "--expect", "exact under condition",
-                      "--expect-set", json.dumps([["any", Z]]))
-    assert code == 1  # half of the set is not the set
+                      "--expect-set", json.dumps(whole[:2]))
+    assert code == 1  # part of the set is not the set
 
 
 def test_without_expect_the_exit_is_0_whatever_the_verdict(capsys):
-    code, out, _ = _run(capsys, "E[P] = 2")
+    code, out, _ = _run(capsys, OFF_BY_ONE)
     assert code == 0 and "verdict     false as written" in out and "expected" not in out
 
 
 def test_a_false_statement_expected_false_exits_0(capsys):
-    assert _run(capsys, "E[P] = 2", "--expect", "false as written", "--expect-set", "[]")[0] == 0
+    assert _run(capsys, OFF_BY_ONE, "--expect", "false as written", "--expect-set", "[]")[0] == 0
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -171,8 +171,10 @@ def element_from_json(e) -> Element:
         if e.get("pattern", "").startswith("a relation"):
             return Relation(e["equation"])
         return Roots(e["equation"], roots, e.get("period"), bool(e.get("complete", False)), e.get("pattern", ""))
-    return classes(int(e["q"]), tuple(int(r) for r in e["r"]), bool(e.get("zero", False)), int(e.get("period", 1)),
-                   e.get("sign"))
+    q, period, residues = int(e["q"]), int(e.get("period", 1)), tuple(int(r) for r in e["r"])
+    if q < 1 or period < 1 or not all(0 <= r < q * period for r in residues):  # as the output writes them
+        raise ValueError(f"element {e!r}: q and period are integers >= 1 and each r in 0 .. q*period - 1")
+    return classes(q, residues, bool(e.get("zero", False)), period, e.get("sign"))
 
 
 def _fraction(value) -> Fraction:
