@@ -56,6 +56,17 @@ def test_the_statement_as_understood_reads_back_to_the_same_statement(text):
     assert statement_of(as_text(statement), COMPLEX_BASIS) == statement
 
 
+def test_scientific_notation_is_one_number_and_e_alone_is_euler_s():
+    # 1e-3 once read as 1 * e - 3 by implicit multiplication: 1/1000 and 2 e are typed in as references.
+    read = {text: statement_of(f"E[P] = {text}", COMPLEX_BASIS).rhs for text in
+            ["1e-3", "2*1e-3", "2.5E2", "2e", "2 e^2", "1e-3 + e", ".5e+1"]}
+    assert read == {"1e-3": sp.Rational(1, 1000), "2*1e-3": sp.Rational(1, 500), "2.5E2": 250, "2e": 2 * sp.E,
+                    "2 e^2": 2 * sp.E**2, "1e-3 + e": sp.Rational(1, 1000) + sp.E, ".5e+1": 5}
+    for text in ["1e301", "1e-99999", "1e" + "9" * 40]:
+        with pytest.raises(InvalidArgument, match="exponent must be within [+]-300"):
+            statement_of(f"E[P] = {text}", COMPLEX_BASIS)
+
+
 def test_precedence_is_the_usual_one():
     assert statement_of("-N^2 = 2^-1*3", COMPLEX_BASIS) == sp.Eq(-(N**2), sp.Rational(3, 2), evaluate=False)
     assert statement_of("2**3**2 = N/2N", COMPLEX_BASIS) == sp.Eq(512, N**2 / 2, evaluate=False)

@@ -77,7 +77,7 @@ LBRACK.2: /\\left\s*\[|\[/
 RBRACK.2: /\\right\s*\]|\]/
 LBRACE: "{"
 RBRACE: "}"
-NUMBER: /[0-9]+(\.[0-9]*)?|\.[0-9]+/
+NUMBER: /([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?/
 FRAC.3: /\\[dt]?frac(?![A-Za-z])/
 FUNC.3: /\\(operatorname|mathrm|text|mathit)\{(sinc|sin|cos|exp|sqrt|log)\}|(\\log_\{?10\}?|\\(sin|cos|exp|sqrt|log|ln)|sinc|sin|cos|exp|sqrt|log10|log|ln)(?![A-Za-z0-9_])/
 EXPECT.3: /\\(mathbb|mathrm|operatorname|mathsf)\{E\}|E(?![A-Za-z0-9_])/

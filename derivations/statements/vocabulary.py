@@ -20,7 +20,7 @@ from whitenoise_verify.derivations.claims.notation import COMPLEX, REAL, A_r, E_
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.model import K, N, n, omega
 from whitenoise_verify.derivations.torus import omega1, omega2
-from whitenoise_verify.derivations.statements.budget import check_power
+from whitenoise_verify.derivations.statements.budget import MAX_INTEGER_DIGITS, check_power
 from whitenoise_verify.derivations.statements.grammar import (MAX_NUMBER_DIGITS, check_bounds, parse_tree,
     suite_marks)
 
@@ -75,9 +75,14 @@ def _values(children) -> list:
 
 
 def _number(text: str) -> sp.Rational:
-    if len(text.replace(".", "")) > MAX_NUMBER_DIGITS:
+    # 1e-3 is one number, 1/1000 (not 1 e - 3 by implicit multiplication); 2e alone is 2 e.
+    mantissa, _, exponent = text.lower().partition("e")
+    if len(mantissa.replace(".", "")) > MAX_NUMBER_DIGITS:
         raise InvalidArgument(f"number {text[:20]}... has more than {MAX_NUMBER_DIGITS} digits")
-    value = Fraction(text)  # exact: 0.25 is 1/4
+    if exponent and (len(exponent.lstrip("+-")) > 3 or abs(int(exponent)) > MAX_INTEGER_DIGITS):
+        raise InvalidArgument(f"number {text[:20]} is out of range: its exponent must be within "
+                              f"+-{MAX_INTEGER_DIGITS} (numbers are limited to {MAX_INTEGER_DIGITS} digits)")
+    value = Fraction(text)  # exact: 0.25 is 1/4, 1e-3 is 1/1000
     return sp.Rational(value.numerator, value.denominator)
 
 
