@@ -103,13 +103,19 @@ def expression(quantity: str, basis: str, runs: int | None = None) -> sp.Expr:
     return forms[quantity](basis)
 
 
+def _plain(argument: sp.Expr) -> bool:
+    """Whether sin(a)/a may say more than sinc(a): not for a = 3 pi / 10^100 or pi / 10^12, whose sin has no
+    closed form and whose rewritten form costs simplify minutes (it factors polynomials with 10^200 in them)."""
+    return all(abs(r.p) <= 10**12 and r.q <= 10**4 for r in argument.atoms(sp.Rational))
+
+
 def simplified(value: sp.Expr) -> sp.Expr:
     """The shorter of two simplified forms: with sinc kept, and with sinc(a) = sin(a)/a (a != 0).
 
     1 - 1/64 becomes 63/64 and sinc(pi/4)^2 becomes 8/pi^2, while sinc(3 pi/10) stays
     rather than turning into nested radicals of sqrt(5).
     """
-    rewritten = value.replace(lambda f: isinstance(f, sp.sinc) and f.args[0] != 0,
+    rewritten = value.replace(lambda f: isinstance(f, sp.sinc) and f.args[0] != 0 and _plain(f.args[0]),
                               lambda f: sp.sin(f.args[0]) / f.args[0])
     forms = {sp.simplify(value), sp.simplify(rewritten)}
     return min(forms, key=lambda f: (sp.count_ops(f), sp.default_sort_key(f)))

@@ -225,8 +225,8 @@ CASES = [
     C(["check", f"{F}/list-basis.toml"], USAGE, "basis must be a string, not list"),
     C(["check", f"{F}/int-statement.toml"], USAGE, "statement must be a string"),
     C(["check", f"{F}/torus-string.toml"], USAGE, "torus and latex must be true or false"),
-    C(["check", f"{F}/set-string.toml"], USAGE, "expected_set must be a list"),
-    C(["check", f"{F}/verdict-list.toml"], USAGE, "expected_verdict must be a string, not list"),
+    C(["check", f"{F}/set-string.toml"], USAGE, "expected_set='everywhere' is not a set: a list of alternatives"),
+    C(["check", f"{F}/verdict-list.toml"], USAGE, "expected_verdict=['exact'] is not a verdict; allowed: 'exact'"),
     C(["check", f"{F}/deep-set.toml"], USAGE, "expected_set: nested deeper than 8"),
     C(["check", f"{F}/huge-int-set.toml"], USAGE, "expected_set: an integer of 401 digits"),
     C(["check", f"{F}/too-many.toml"], USAGE, "201 claims; at most 200 in one file"),
@@ -235,7 +235,8 @@ CASES = [
     C(["check", f"{F}/good.toml", "--junit-xml", f"{F}/fifo.txt"], USAGE, "a FIFO (named pipe)"),
     C(["check", f"{F}/good.toml", "--junit-xml", "/dev/zero"], USAGE, "'/dev/zero' is a character device"),
     C(["check", f"{F}/good.toml", "--junit-xml", f"{F}/dir.txt"], USAGE, "is a directory"),
-    C(["check", f"{F}/good.toml", "--junit-xml", "nowhere/x.xml"], USAGE, "directory 'nowhere' does not exist"),
+    # A missing directory is created (as latex -o does); one under a file cannot be.
+    C(["check", f"{F}/good.toml", "--junit-xml", f"{P}/x.xml"], USAGE, "/plane.txt' cannot be created or written"),
     C(["check", f"{F}/good.toml", "--montecarlo"], USAGE, "--montecarlo, --torus and --latex apply to one"),
     # --- torus-rings: files that are not files, numbers the readers do not expect ---------------------------
     *[C(["torus-rings", f"{F}/{name}"], USAGE, words) for name, words in [
@@ -273,7 +274,7 @@ CASES = [
     C(["torus-rings", P, "--psa", "--rings", "3"], USAGE, "--psa sets psa's rings"),
     C(["torus-rings", P, "--band-sets", "1e9"], USAGE, "band-sets=1000000000 must be an integer >= 10"),
     C(["torus-rings", P, "--plot", ""], USAGE, "--plot '' is empty"),
-    C(["torus-rings", P, "--plot", "nowhere/fig"], USAGE, "the directory 'nowhere' does not exist"),
+    C(["torus-rings", P, "--plot", f"{P}/sub/fig"], USAGE, "/plane.txt/sub' cannot be created or written"),
     C(["torus-rings", P, "--N", "5"], USAGE, "--N describes generated sets"),
     C(["torus-rings", "--generate", "g", "--N", BIG], USAGE, "N='1000000000000000000000000000000000000...' is not an"),
     C(["torus-rings", "--generate", "g", "--N", "1e15"], USAGE,
@@ -342,7 +343,7 @@ CASES = [
     C(["sphere", "3", "1", "--N", "1e400"], USAGE, "N='1e400' is not an integer"),
     C(["sphere", "3", "-4"], USAGE, "m=-4 must be an integer with |m| <= l = 3"),
     C(["sphere", "51", "0"], USAGE, "l=51 is above the bound l <= 50"),
-    C(["torus", "1e309", "0"], USAGE, "omega component '1e309' must be a finite real number"),
+    C(["torus", "1e401", "0"], USAGE, "omega component '1e401' is out of range: the exponent must be within +-400"),
     C(["torus", "0.3", "-inf"], USAGE, "omega component '-inf' must be a finite real number"),
     C(["torus", "-nan", "0.3"], USAGE, "omega component '-nan' must be a finite real number"),
     C(["torus", "0.3", "²"], USAGE, "omega component '²' is not a number"),

@@ -53,6 +53,33 @@ def test_the_digits_are_those_of_the_exact_value():
     assert abs(sp.Float(out["value"], 50) - sp.Float(str(mpmath_value), 60)) < sp.Float("1e-47")
 
 
+def test_tiny_and_huge_frequencies_give_every_digit_asked_for():
+    # Var P ~ c omega^4 near 0 (the closed form cancels to 157 and 1597 digits): at 3e-40 against mpmath at 400
+    # digits, and at 3e-400 the same 30 digits times 10^-1440, the omega^4 scaling (the next term is 1e-79 smaller).
+    small, tiny = (json.loads(run("value", "variance", "--N", "4", "--omega", w, "--json").stdout)["value"]
+                   for w in ("3e-40", "3e-400"))
+    reference = exact_value("variance", "complex", 4, sp.Rational(3, 10**40), digits=400)
+    assert abs(sp.Float(small, 30) / sp.Float(str(reference), 400) - 1) < 1e-28
+    assert small.endswith("e-157") and tiny.endswith("e-1597") and small[:-5] == tiny[:-6]
+    done = run("torus", "1e309", "0")  # an integer frequency: sinc(pi 10^309) = 0, so E[P] = 1 and Var P = 1 - 1/N
+    assert done.returncode == 0 and "E[P]   = 1\n" in done.stdout and "Var P  = 15/16 = 0.937500000000" in done.stdout
+
+
+def test_an_exact_form_past_the_time_limit_is_one_line_and_exit_3(monkeypatch, capsys):
+    import time
+
+    from whitenoise_verify.commands.cli import main
+    from whitenoise_verify.derivations import values
+
+    monkeypatch.setattr(values, "at_frequency", lambda *args, **kwargs: time.sleep(30))  # SymPy's simplify, stuck
+    started = time.monotonic()
+    assert main(["value", "mean", "--N", "4", "--omega", "1/3", "--time-limit", "1"]) == 3
+    out, err = capsys.readouterr()
+    assert time.monotonic() - started < 10 and out == ""
+    assert err == "whitenoise-verify: error: the value at omega = 1/3 ran past the time limit of 1 s and was " \
+                  "stopped (--time-limit raises it)\n"
+
+
 def test_anisotropy_and_R_with_their_options():
     done = run("value", "anisotropy-db", "--basis", "real", "--N", "64", "--omega", "1/2", "--K", "10")
     assert done.returncode == 0 and "-7.0408944847" in done.stdout  # 10 log10((2 - 3/128)/10)
@@ -91,6 +118,7 @@ BAD = [
     (["value", "anisotropy", "--N", "4", "--omega", "1"], "needs K"),
     (["value", "S", "--N", "4", "--omega", "1", "--n", "5"], "n=5 must be at most N=4"),
     (["torus", "1/4", "y"], "omega component 'y' is not a number"),
+    (["value", "mean", "--N", "4", "--omega", "1", "--time-limit", "0.5"], "time-limit"),
     (["torus", "1/4", "1/2", "--digits", "2000"], "digits=2000 must be an integer >= 1 and <= 1000"),
 ]
 

@@ -20,7 +20,7 @@ from whitenoise_verify.derivations.errors import InvalidArgument
 
 MAX_TEXT = 100  # characters: a frequency is short
 MAX_EXPONENT = 400  # |e| in 1e400: beyond it a literal's digits alone would be a burden
-_LITERAL = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d{1,6})?(/\d+)?")
+_LITERAL = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?(/\d+)?")
 _COLUMN = re.compile(r"column (\d+)")
 _NOT_FINITE = re.compile(r"[+-]?(inf|infinity|nan|oo)", re.IGNORECASE)
 ALLOWED = "an integer, a fraction (1/4), a decimal (0.25, read exactly), 1e-3, or an expression like sqrt(2), pi/7"
