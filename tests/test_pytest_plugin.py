@@ -1,9 +1,9 @@
 """The pytest plugin: claims files collected as tests, in a sample project run by pytest itself (pytester).
 
 The sample project has two claims files: ``proofs/mean.toml`` records a wrong
-expectation (E[P] = 1 "exact", everywhere; it holds only at nonzero integer omega,
-README "What it finds"), ``proofs/variance.toml`` a true one (Var P = 1 - 1/N at
-nonzero integer omega).  The plugin is loaded the way a user's pytest loads it,
+expectation (E[P] = 1 "exact", everywhere; E[P] = 1 + (N-1) sinc^2(pi omega) is 1 only
+at N = 1 or where sinc(pi omega) = 0, omega a nonzero integer), ``proofs/zero.toml`` a
+true one (E[P] = N at N = 1 or omega = 0, where every sample's phase is 1 and |F|^2 = N^2).  The plugin is loaded the way a user's pytest loads it,
 through the ``pytest11`` entry point.
 """
 
@@ -17,7 +17,7 @@ import pytest
 pytest_plugins = ["pytester"]
 
 WRONG = """\
-# E[P] = 1 holds only at nonzero integer omega: this expectation is wrong
+# E[P] = 1 holds only at N = 1 or nonzero integer omega: this expectation is wrong
 [[claim]]
 id = "mean_is_one"
 statement = "E[P] = 1"
@@ -26,12 +26,12 @@ expected_set = [["any"]]
 """
 TRUE = """\
 [[claim]]
-id = "variance_complex"
-statement = "Var[P] = 1 - 1/N"
+id = "mean_at_zero"
+statement = "E[P] = N"
 expected_verdict = "exact under condition"
-expected_set = [[{q = 1, r = [0], zero = false}]]
+expected_set = [{omega = ["any"], N = {only = [1]}}, [{q = 1, r = [], zero = true}]]
 """
-NONZERO_INTEGERS = '[[{"q": 1, "r": [0], "zero": false}]]'
+AT_ZERO = '[{"omega": ["any"], "N": {"only": [1]}}, [{"q": 1, "r": [], "zero": true}]]'
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -52,7 +52,7 @@ def project(pytester):
     pytester.makeini("[pytest]\nwhitenoise_claims = proofs/*.toml\n")
     (pytester.path / "proofs").mkdir()
     (pytester.path / "proofs" / "mean.toml").write_text(WRONG)
-    (pytester.path / "proofs" / "variance.toml").write_text(TRUE)
+    (pytester.path / "proofs" / "zero.toml").write_text(TRUE)
     return pytester
 
 
@@ -80,37 +80,38 @@ def test_plain_pytest_gives_one_pass_and_one_readable_failure_and_junit_has_both
         "verdict    expected  'exact'",
         "           computed  'exact under condition'   <- DIFFERS",
         "set        expected  omega any real  *any*",
-        "           computed  omega a nonzero integer  *<- DIFFERS",
-        "reason     holds exactly for omega a nonzero integer*fails at omega = 3/10*",
+        "           computed  N = 1 (omega any real); or omega a nonzero integer  *<- DIFFERS",
+        "reason     holds exactly for N = 1 (omega any real); or omega a nonzero integer*fails at omega = 3/10*",
         "FAILED proofs/mean.toml::mean_is_one - verdict: recorded 'exact'*",
     ])
     assert "Traceback" not in out and "pytest_plugin.py" not in out
     cases = {c.get("name"): c for c in ET.parse(project.path / "report.xml").getroot().iter("testcase")}
-    assert set(cases) == {"mean_is_one", "variance_complex"}
-    assert cases["mean_is_one"].find("failure") is not None and cases["variance_complex"].find("failure") is None
-    props = {p.get("name"): p.get("value") for p in cases["variance_complex"].iter("property")}
-    assert props["verdict"] == "exact under condition" and props["holds_exactly_on"] == NONZERO_INTEGERS
+    assert set(cases) == {"mean_is_one", "mean_at_zero"}
+    assert cases["mean_is_one"].find("failure") is not None and cases["mean_at_zero"].find("failure") is None
+    props = {p.get("name"): p.get("value") for p in cases["mean_at_zero"].iter("property")}
+    assert props["verdict"] == "exact under condition" and props["holds_exactly_on"] == AT_ZERO
 
 
 def test_k_selects_a_claim_by_its_id_and_x_stops_at_the_first_failure(project):
-    result = _run(project, "-k", "variance")
+    result = _run(project, "-k", "zero")
     result.assert_outcomes(passed=1, deselected=1)
     result = _run(project, "-x", "-v")  # mean.toml is collected first, and fails
     result.assert_outcomes(failed=1)
-    assert "variance_complex" not in result.stdout.str()
+    assert "mean_at_zero" not in result.stdout.str()
     result = _run(project, "--collect-only", "-q")
-    result.stdout.fnmatch_lines(["proofs/mean.toml::mean_is_one", "proofs/variance.toml::variance_complex"])
+    result.stdout.fnmatch_lines(["proofs/mean.toml::mean_is_one", "proofs/zero.toml::mean_at_zero"])
 
 
 def test_whitenoise_record_rewrites_the_expectations_and_the_next_run_passes(project):
-    variance = (project.path / "proofs" / "variance.toml").read_text()
-    result = _run(project, "--whitenoise-record", "-k", "mean")
+    zero = (project.path / "proofs" / "zero.toml").read_text()
+    result = _run(project, "--whitenoise-record", "-k", "is_one")
     result.assert_outcomes(passed=1, deselected=1)
     result.stdout.fnmatch_lines(["wrote the expectations of proofs/mean.toml (1 of 1 claims run; *"])
     text = (project.path / "proofs" / "mean.toml").read_text()
-    assert 'expected_verdict = "exact under condition"' in text and "[[{q = 1, r = [0], zero = false}]]" in text
+    assert 'expected_verdict = "exact under condition"' in text
+    assert 'expected_set = [{omega = ["any"], N = {only = [1]}}, [{q = 1, r = [0], zero = false}]]' in text
     assert "this expectation is wrong" not in text  # rewritten cleanly, as check --record does
-    assert (project.path / "proofs" / "variance.toml").read_text() == variance  # not run: not touched
+    assert (project.path / "proofs" / "zero.toml").read_text() == zero  # not run: not touched
     _run(project).assert_outcomes(passed=2)
 
 
@@ -119,7 +120,7 @@ def test_pytest_xdist_runs_the_claims_on_two_workers(project):
     result.assert_outcomes(passed=1, failed=1)
     result.stdout.fnmatch_lines(["*computed  'exact under condition'   <- DIFFERS"])
     names = {c.get("name") for c in ET.parse(project.path / "report.xml").getroot().iter("testcase")}
-    assert names == {"mean_is_one", "variance_complex"}
+    assert names == {"mean_is_one", "mean_at_zero"}
 
 
 def test_recording_needs_one_process_per_file(project):
@@ -131,9 +132,9 @@ def test_recording_needs_one_process_per_file(project):
 
 def test_the_command_line_pattern_is_relative_to_where_pytest_runs(pytester):
     (pytester.path / "proofs").mkdir()
-    (pytester.path / "proofs" / "variance.toml").write_text(TRUE)
+    (pytester.path / "proofs" / "zero.toml").write_text(TRUE)
     _run(pytester, "--whitenoise-claims", "proofs/*.toml").assert_outcomes(passed=1)
-    _run(pytester, "--whitenoise-claims", "**/variance.toml").assert_outcomes(passed=1)
+    _run(pytester, "--whitenoise-claims", "**/zero.toml").assert_outcomes(passed=1)
     _run(pytester).assert_outcomes()  # no pattern: the TOML file is not a test
 
 
@@ -146,7 +147,7 @@ def test_a_pattern_that_matches_nothing_is_a_usage_error(project):
 def test_claims_outside_testpaths_are_added_unless_paths_are_given(pytester):
     pytester.makeini("[pytest]\ntestpaths = tests\nwhitenoise_claims = proofs/*.toml\n")
     (pytester.path / "proofs").mkdir()
-    (pytester.path / "proofs" / "variance.toml").write_text(TRUE)
+    (pytester.path / "proofs" / "zero.toml").write_text(TRUE)
     (pytester.path / "tests").mkdir()
     (pytester.path / "tests" / "test_plain.py").write_text("def test_plain():\n    assert 1 + 1 == 2\n")
     _run(pytester).assert_outcomes(passed=2)
