@@ -70,8 +70,13 @@ def test_changed_verdict_fails_with_exit_1(monkeypatch, capsys, computed_rows):
     monkeypatch.setattr(report, "rows", lambda **kwargs: tampered)
     assert main(["symbolic"]) == 1
     out = capsys.readouterr().out
-    flowing = " ".join(out.split())  # the record column wraps within 100 columns
-    assert "DIFFERS (recorded: exact, every real omega)" in flowing and "differ: eq12" in out
+    lines = out.splitlines()
+    (header,) = [line for line in lines if line.startswith("id ") and line.endswith("as recorded")]
+    column = header.index("as recorded")
+    start = next(k for k, line in enumerate(lines) if line.startswith("eq12 "))
+    end = next(k for k in range(start + 1, len(lines)) if lines[k][:1].strip())  # the next row
+    record = " ".join(line[column:].strip() for line in lines[start:end]).strip()  # it wraps within 100 columns
+    assert record == "DIFFERS (recorded: exact, every real omega)" and "differ: eq12" in out
 
 
 def test_the_record_is_what_a_row_is_compared_with(monkeypatch):
