@@ -41,7 +41,7 @@ import sympy as sp
 from whitenoise_verify.derivations import treejson
 
 _ROOT = Path(__file__).resolve().parent
-FORMAT = "whitenoise-verify forms cache, version 2"
+FORMAT = "whitenoise-verify forms cache, version 3"
 MAX_BYTES = 64 << 20  # the derivation's forms take about 1 MiB
 _KEY_BYTES = 32
 

@@ -29,6 +29,8 @@ import sympy as sp
 from mpmath.libmp import from_man_exp
 from sympy.core.function import AppliedUndef
 
+from whitenoise_verify.derivations import forms
+
 MAX_DEPTH = 400  # nested nodes; the derivation's deepest tree is about 20
 MAX_DIGITS = 4000  # decimal digits of one number (below Python's 4300-digit conversion limit)
 MAX_FLOAT_EXPONENT = 10**6  # binary exponent of a float
@@ -68,6 +70,8 @@ CONSTANTS = {
     "true": sp.true, "false": sp.false, "EulerGamma": sp.EulerGamma,
 }
 _CONSTANT_NAMES = {value: name for name, value in CONSTANTS.items()}
+FORMS = {f"form:{cls.__name__}": cls for cls in forms.NODES}
+"""The printed forms' nodes (tuples of a class of their own, ``forms.Terms``, ...): kept as what they are."""
 _ASSUMPTIONS = frozenset(sys.modules["sympy.core.assumptions"]._assume_defined)  # (sp.core.assumptions is shadowed)
 
 
@@ -103,6 +107,8 @@ def dump(value):
         return ["expr", _node(value)]
     if isinstance(value, list):
         return ["list", [dump(v) for v in value]]
+    if isinstance(value, forms.NODES):  # before plain tuples: a Terms read back as a tuple prints as one
+        return [f"form:{type(value).__name__}", [dump(v) for v in value]]
     if isinstance(value, tuple):
         return ["tuple", [dump(v) for v in value]]
     if isinstance(value, dict):
@@ -190,6 +196,8 @@ class _Reader:
         if tag in ("list", "tuple") and isinstance(payload, list):
             items = [self.value(v, depth + 1) for v in payload]
             return items if tag == "list" else tuple(items)
+        if tag in FORMS and isinstance(payload, list):
+            return FORMS[tag](self.value(v, depth + 1) for v in payload)
         if tag == "dict" and isinstance(payload, dict):
             return {k: self.value(v, depth + 1) for k, v in payload.items()}
         raise Unreadable(f"{tag[:40]!r} is not a value tag")

@@ -65,6 +65,29 @@ def test_the_cached_forms_are_the_derived_ones(cache, forms):
         assert cached[claim.id]["rebuilt"] == fresh["rebuilt"], claim.id
 
 
+def _shape(value):
+    """The node classes of a printed form, all the way down (tuple equality alone does not see them)."""
+    if isinstance(value, dict):
+        return {k: _shape(v) for k, v in value.items()}
+    if isinstance(value, tuple):
+        return (type(value).__name__, tuple(_shape(v) for v in value))
+    return type(value).__name__
+
+
+def test_the_printed_forms_come_back_as_their_own_nodes_and_print_the_same(cache):
+    # A forms.Terms once came back as a plain tuple, and eq19 printed as "\left( 2, - 3/(2N), ... \right)".
+    from whitenoise_verify.derivations.latex import formula_snippet, rebuilt_form
+
+    eq19 = next(c for c in claims() if c.id == "eq19")
+    written = {"eq19": rebuilt_form(eq19)}
+    forms_cache.store(written, "written")
+    loaded = forms_cache.load("written")
+    assert loaded is not None and _shape(loaded) == _shape(written) and "Terms" in str(_shape(written))
+    snippet = formula_snippet(eq19, loaded["eq19"])
+    assert snippet == formula_snippet(eq19, written["eq19"])
+    assert r"\Var P(\omega)\wvbasis{r} &= 2 - \frac{3}{2 N} - 8 N \wvs{2}^{2}" in snippet
+
+
 def test_the_cache_file_is_json_and_private(cache, forms):
     forms_cache.store(forms)
     raw = forms_cache.path().read_bytes()
