@@ -309,6 +309,45 @@ def _printed_tag(claim) -> str | None:
     return number if number.isdigit() and claim.id == f"eq{number}" else None
 
 
+_OR = r" \;\text{ or }\; "  # how a set's LaTeX joins its alternatives (``sets.ExactSet.latex``)
+
+
+def _top_level_text(tex: str) -> list[tuple[bool, str]]:
+    """tex as (is_text, piece): the \\text{...} groups outside braces and \\left...\\right, and the math between."""
+    pieces, depth, k, start = [], 0, 0, 0
+    while k < len(tex):
+        if tex.startswith(r"\left", k) and not tex[k + 5:k + 6].isalpha():
+            depth += 1
+        elif tex.startswith(r"\right", k) and not tex[k + 6:k + 7].isalpha():
+            depth -= 1
+        elif tex[k] == "{":
+            depth += 1
+        elif tex[k] == "}":
+            depth -= 1
+        elif depth == 0 and tex.startswith(r"\text{", k):
+            end, level = k + 6, 1
+            while level:
+                end += 1
+                level += {"{": 1, "}": -1}.get(tex[end], 0)
+            pieces += [(False, tex[start:k]), (True, tex[k + 6:end])]
+            k = start = end + 1
+            continue
+        k += 1
+    return pieces + [(False, tex[start:])]
+
+
+def inline_set(tex: str) -> str:
+    """A set's LaTeX for running text and table cells: each alternative its own math, "or" and the words
+    (\\text{...}) set as text, so that TeX may break a line between them (one long math run cannot)."""
+    def alternative(part: str) -> str:
+        out = []
+        for is_text, piece in _top_level_text(part):
+            math = piece.strip().removesuffix("\\").strip()  # a trailing "\ " is a space before words
+            out.append(piece if is_text else (f" ${math}$ " if math else " "))
+        return " ".join("".join(out).split())
+    return " or ".join(alternative(part) for part in tex.split(_OR))
+
+
 def verdict_prose(row) -> str:
     """The verdict in words and math: the reason without a repeated verdict, its set in the set's LaTeX."""
     reason = row.reason
@@ -316,7 +355,7 @@ def verdict_prose(row) -> str:
         reason = reason[len(row.verdict) + 2:]
     words = row.holds_on
     if row.holds_exactly_on and words and words in reason:
-        shown = f"${row.holds_on_latex}$".join(latex_prose(p) for p in reason.split(words))
+        shown = inline_set(row.holds_on_latex).join(latex_prose(p) for p in reason.split(words))
     else:
         shown = latex_prose(reason)
     return shown[:1].upper() + shown[1:]

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from whitenoise_verify.derivations import forms_cache, latex_notation, summary
 from whitenoise_verify.derivations.claims import claims
-from whitenoise_verify.derivations.latex import (TAGS, annotated_snippet, formula_snippet, rebuilt_form,
-    snippet_name)
+from whitenoise_verify.derivations.latex import (TAGS, annotated_snippet, formula_snippet, inline_set,
+    rebuilt_form, snippet_name)
 from whitenoise_verify.derivations.prose import latex_prose
 from whitenoise_verify.derivations.report import Row, in_workers, rows
 
@@ -85,7 +85,7 @@ def verdict_table(table: list[Row]) -> str:
              r"\textbf{claim} & \textbf{Eq.} & \textbf{verdict} & \textbf{holds exactly for} & "
              r"\textbf{otherwise, in the limit} \\ \hline \endhead"]
     for r in table:
-        holds = f"${r.holds_on_latex}$" if r.holds_exactly_on else r"$\emptyset$"
+        holds = inline_set(r.holds_on_latex) if r.holds_exactly_on else r"$\emptyset$"
         lines.append(rf"{_breakable(r.id)} & {latex_prose(r.equation)} & {r.verdict} & {holds} & {_limits(r)} \\")
     lines.append(r"\end{longtable}}")
     return "\n".join(lines) + "\n"
@@ -122,7 +122,7 @@ def summary_section(table: list[Row]) -> str:
     out.append(r"\end{tabular}\end{center}")
     out.append(r"\paragraph{False as written.} " + latex_prose(summary.false_line(table)))
     out += _itemized("Exact, but only on a set the document does not name.", summary.unstated_sets(table),
-                     lambda key: f"${key}$")
+                     inline_set)
     out += _itemized("Only asymptotic: nowhere exact.", summary.asymptotic_limits(table), latex_prose)
     for r in summary.rounded(table):
         out.append(r"\paragraph{Rounded.} " + f"{_label(r)}: {latex_prose(r.reason)}.")

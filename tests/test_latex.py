@@ -13,6 +13,7 @@ from whitenoise_verify.derivations import claims, latex_notation
 from whitenoise_verify.derivations.latex import latex, snippet_latex, snippet_name
 from whitenoise_verify.derivations.latex_document import document
 from whitenoise_verify.derivations.prose import latex_prose
+from whitenoise_verify import check
 from whitenoise_verify.commands import outputs
 from whitenoise_verify.commands.cli import main
 
@@ -99,6 +100,22 @@ def test_the_style_file_defines_every_macro_the_snippets_use(built):
 ])
 def test_prose_becomes_text_with_its_formulas_as_math(plain, typeset):
     assert latex_prose(plain) == typeset
+
+
+def test_a_set_in_running_text_is_math_per_alternative_with_its_words_as_text(built):
+    # One math run for "N = 1 or ... or at each N ... (not solved)" is wider than a table cell and cannot break.
+    from whitenoise_verify.derivations.latex import inline_set
+
+    var = check("Var[P] = 1 - 1/N").set.latex
+    assert inline_set(var) == (r"$\omega \in \mathbb{R},\ N = 1$ or $\omega \in \left(\mathbb{Z}\setminus\{0\}\right)$ "
+                               r"or at each $N$ possibly isolated $\omega$ where a relation between $\omega$ and $N$ "
+                               r"holds (not solved)")
+    roots = check("E[P] = 1 + (N-1)/2").set.latex
+    assert inline_set(roots).endswith(r"$\omega \approx -0.442946, 0.442946$ where "
+                                      r"$\operatorname{sinc}^{2}{\left(\pi \omega \right)} = \frac{1}{2}$")
+    assert inline_set(r"\omega \neq 0") == r"$\omega \neq 0$"
+    tex, _ = built
+    assert not re.search(r"\$[^$]*\\text\{at each", tex)  # no relation's words left inside math
 
 
 def test_no_verdict_word_is_repeated_and_the_documents_prose_is_math(built):
