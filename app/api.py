@@ -60,11 +60,13 @@ class CheckResult:
         """The set in words, e.g. 'omega a nonzero integer'."""
         return self.set.words
 
-    def contains(self, omega, N: int = 1) -> bool | None:
+    def contains(self, omega, N: int | None = None) -> bool | None:
         """Whether the statement holds exactly at omega (one value per component: a pair on the torus) and N.
 
         Each value is read as ``exact`` reads omega: an int, a Fraction, a SymPy number or text.
-        None where the set does not decide (a relation between omega and N it could not evaluate there).
+        ``N=None`` (the default) asks whether it holds there for every N >= 1, as the set's own
+        ``contains`` does (E[P] = 1 holds at omega = 1/4 for N = 1 only).  None where the set does
+        not decide (a relation between omega and N it could not evaluate there).
         """
         from whitenoise_verify.derivations.values import exact_number
 
