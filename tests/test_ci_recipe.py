@@ -45,6 +45,8 @@ def _here(command: str) -> str:
 def _sh(command: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "COLUMNS": "80"}  # pytest's line width, as in the page's output
     env.pop("PYTEST_ADDOPTS", None)
+    for name in ("CI", "BUILD_NUMBER"):  # pytest does not shorten its summary lines on CI, the page shows a terminal's
+        env.pop(name, None)
     return subprocess.run(["bash", "-c", _here(command)], cwd=cwd, capture_output=True, text=True, env=env)
 
 
