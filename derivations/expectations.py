@@ -11,14 +11,18 @@ compared.
 
 A verdict compares as text; two sets compare by meaning (``sets.same_set``: the same
 union of classes, roots and N-sets whatever their order or spelling, certified root
-intervals by overlap); a condition is read into a set and compared the same way.
+intervals by overlap); a condition is read into a set by ``sets.reader`` (what
+``holds_on`` prints, or a person's spelling of it: "omega is an integer other than 0",
+"omega in Z \\ {0}") and compared the same way, so a recorded "omega is a nonzero
+integer" is met by a computed "omega a nonzero integer".  A recorded condition that
+cannot be read is an ``InvalidArgument`` (a usage error), never a difference.
 """
 
 from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from whitenoise_verify.derivations.errors import InvalidArgument
 
@@ -28,16 +32,22 @@ KEYS = (VERDICT, CONDITION, SET)
 
 @dataclass(frozen=True)
 class Difference:
-    """One expectation the computed result no longer meets; ``computed`` is None when there is none."""
+    """One expectation the computed result no longer meets; ``computed`` is None when there is none.
+
+    ``read_as`` is a recorded condition as the reader understood it, in the suite's words
+    (None when that is how it was written).
+    """
 
     what: str
     recorded: object
     computed: object
+    read_as: str | None = field(default=None, compare=False)
 
     def __str__(self) -> str:
+        recorded = _show(self.recorded) + (f" (read as {self.read_as!r})" if self.read_as else "")
         if self.computed is None:
-            return f"{self.what}: recorded {_show(self.recorded)}, but this engine reports none"
-        return f"{self.what}: recorded {_show(self.recorded)}, now {_show(self.computed)}"
+            return f"{self.what}: recorded {recorded}, but this engine reports none"
+        return f"{self.what}: recorded {recorded}, now {_show(self.computed)}"
 
 
 def _show(value) -> str:
@@ -55,6 +65,8 @@ def compare(expected: Mapping[str, object], computed: Mapping[str, object]) -> t
     ["verdict: recorded 'exact', now 'asymptotic only'"]
     >>> compare({"set": [["nonzero"], ["any"]]}, {"set": [["any"], ["nonzero"]]})
     ()
+    >>> compare({"condition": "omega is an integer other than 0"}, {"condition": "omega a nonzero integer"})
+    ()
     """
     unknown = set(expected) - set(KEYS)
     assert not unknown, f"not an expectation: {sorted(unknown)}"
@@ -65,7 +77,7 @@ def compare(expected: Mapping[str, object], computed: Mapping[str, object]) -> t
             continue
         recorded, now = expected[key], computed.get(key)
         if now is None or not same[key](recorded, now):
-            found.append(Difference(key, recorded, now))
+            found.append(Difference(key, recorded, now, _read_as(recorded) if key == CONDITION else None))
     return tuple(found)
 
 
@@ -74,7 +86,34 @@ def _same_verdict(recorded, computed) -> bool:
 
 
 def _same_condition(recorded, computed) -> bool:
-    return recorded == computed
+    """Both read into sets (``sets.reader``) and compared by meaning, over the components the suite names.
+
+    An unreadable record is the user's InvalidArgument; the suite's own words always read
+    back (``tests/test_conditions.py``), so a computed condition that does not is a bug.
+    """
+    from whitenoise_verify.derivations.sets import same_set
+    from whitenoise_verify.derivations.sets.reader import condition_names, read_condition
+
+    if recorded is None or not isinstance(computed, str):
+        return recorded == computed
+    mine = condition_names(recorded, "expected_condition")
+    try:
+        names = condition_names(computed) or mine or ("omega",)
+        now = read_condition(computed, "the computed condition", names)
+    except InvalidArgument as error:
+        raise AssertionError(f"the suite's own words do not read back: {error}") from None
+    if mine not in (None, names):
+        return False  # over other components (omega against omega_1, omega_2): not the same set
+    return same_set(read_condition(recorded, "expected_condition", names), now)
+
+
+def _read_as(recorded) -> str | None:
+    from whitenoise_verify.derivations.sets.reader import read_condition
+
+    if not isinstance(recorded, str):
+        return None
+    words = read_condition(recorded, "expected_condition").words
+    return None if words == recorded else words
 
 
 def _same_set(recorded, computed) -> bool:
@@ -106,6 +145,18 @@ def check_verdict(value: object, name: str = "expected_verdict") -> str:
     return value  # type: ignore[return-value]
 
 
+def check_condition(value: object, name: str = "expected_condition") -> str:
+    """``value`` if it is a set in words the reader understands (``docs/ci.md``), else a one-line ``InvalidArgument``.
+
+    >>> check_condition("omega is a nonzero integer")
+    'omega is a nonzero integer'
+    """
+    from whitenoise_verify.derivations.sets.reader import read_condition
+
+    read_condition(value, name)
+    return value  # type: ignore[return-value]
+
+
 def check_set(value: object, name: str = "expected_set") -> list:
     """``value`` if it is a set in the JSON the output carries (``holds_exactly_on``), else an ``InvalidArgument``."""
     from whitenoise_verify.derivations import sets
@@ -131,5 +182,5 @@ def read_set(text: str, name: str = "--expect-set") -> list:
     return check_set(value, name)
 
 
-__all__ = ["CONDITION", "Difference", "KEYS", "SET", "VERDICT", "canonical_set", "check_set", "check_verdict",
-           "compare", "read_set"]
+__all__ = ["CONDITION", "Difference", "KEYS", "SET", "VERDICT", "canonical_set", "check_condition", "check_set",
+           "check_verdict", "compare", "read_set"]

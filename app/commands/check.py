@@ -317,14 +317,13 @@ def _claim_entry(entry: object, where: str, seen: set[str]) -> FileClaim:
 
 
 def _check_expectations(expected: dict, where: str) -> None:
-    from whitenoise_verify.derivations.expectations import check_set, check_verdict
+    from whitenoise_verify.derivations.expectations import check_condition, check_set, check_verdict
 
     try:
         if "expected_verdict" in expected:
             check_verdict(expected["expected_verdict"])
-        if "expected_condition" in expected and not isinstance(expected["expected_condition"], str):
-            raise InvalidArgument(f"expected_condition={expected['expected_condition']!r} must be a string "
-                                  "(the set in words, as the output's 'holds on' prints it)")
+        if "expected_condition" in expected:  # read into a set now: an unreadable one stops the run (exit 2)
+            check_condition(expected["expected_condition"])
         if "expected_set" in expected:
             check_set(expected["expected_set"])
     except InvalidArgument as error:

@@ -271,8 +271,8 @@ def _point_value(value):
 
 def _relation_at(e: Relation, point, n) -> bool | None:
     """False where the relation's left side is clearly nonzero at (omega, N) (30 digits), else None."""
-    if n is None or not all(isinstance(v, (int, Fraction)) for v in point) or len(point) != 1:
-        return None
+    if n is None or not all(isinstance(v, (int, Fraction)) for v in point) or len(point) != 1 or not e.equation:
+        return None  # (a relation read back from words has no equation)
     import sympy as sp  # noqa: PLC0415  (the relation is SymPy text)
 
     lhs = sp.sympify(e.equation.partition("=")[0], locals={"N": sp.Symbol("N"), "omega": sp.Symbol("omega")})
@@ -331,8 +331,12 @@ def words(alternatives, names: tuple[str, ...]) -> str:
         return "nowhere"
     if everywhere(alternatives):
         return f"{names[0]} any real" if len(names) == 1 else "every real " + ", ".join(names)
-    plain = len(names) == 1 and all(a.n.kind == "all" for a in alternatives)
-    return (" or " if plain else "; or ").join(_alternative_words(a, names) for a in alternatives)
+    texts = [_alternative_words(a, names) for a in alternatives]
+    # "omega in 0, 1/3 + 2Z, omega != 0" restricts its own alternative: after it a bare "or" would read as
+    # part of the restriction (``reader``: "or" binds tighter than ","), so such a union takes "; or".
+    plain = len(names) == 1 and all(a.n.kind == "all" for a in alternatives) and not any(
+        f", {names[0]} " in t for t in texts)
+    return (" or " if plain else "; or ").join(texts)
 
 
 def latex(alternatives, names: tuple[str, ...]) -> str:
