@@ -251,7 +251,9 @@ def test_compare_takes_two_spellings_of_one_set_as_the_same():
     assert compare({"condition": "omega in Z \\ {0}", "set": [[{"zero": False, "r": [0], "q": 1}]]}, words) == ()
     halves = {"condition": "2 omega a nonzero integer", "set": [[HALVES]]}
     assert compare({"set": [[{"q": 2, "r": [1]}], [Z_STAR]]}, halves) == ()  # JSON spelled as two classes
-    assert compare({"set": [[{"q": 4, "r": [0, 2, 4, 6], "zero": False}]]}, halves) == ()  # over q = 4
+    assert compare({"set": [[{"q": 4, "r": [0, 2], "zero": False}]]}, halves) == ()  # over q = 4
+    assert compare({"set": [[{"q": 4, "r": [0, 2, 4, 6], "period": 2, "zero": False}]]}, halves) == ()  # over 2Z
+    assert compare({"set": [[{"q": 4, "r": [0, 2, 4], "period": 2, "zero": False}]]}, halves) != ()  # 3/2 left out
     torus = "every real omega_1, omega_2, N = 1; or omega_1 any real, omega_2 a nonzero integer; or omega_1 a " \
             "nonzero integer, omega_2 any real"
     assert compare({"condition": "N = 1 or omega_1 is a nonzero integer or omega_2 is a nonzero integer"},
