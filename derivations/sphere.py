@@ -73,14 +73,18 @@ def harmonic(l: int, m: int) -> sp.Expr:
 
 def _fourth(l: int, a: int, b: int) -> sp.Expr:
     (pa, ta), (pb, tb) = _factors(l, a), _factors(l, b)
-    return (_scale(l, a) * _scale(l, b)) ** 2 * expect_t(pa**2 * pb**2) * expect_phi(ta**2 * tb**2)
+    moment = (_scale(l, a) * _scale(l, b)) ** 2 * expect_t(pa**2 * pb**2) * expect_phi(ta**2 * tb**2)
+    # the squared scales cancel their square roots, so expanding gives the rational exactly; nsimplify
+    # did the same by PSLQ on floats (a guess, and 90 % of a plot's time)
+    exact = sp.expand(moment)
+    return exact if exact.is_Rational else sp.simplify(moment)
 
 
 @cache
 def kappa_lm(l: int, m: int) -> sp.Expr:
     """E Y_lm^4, exactly: the one number the general theorem needs."""
     check_degree_order(l, m)
-    return sp.nsimplify(_fourth(l, m, m))
+    return _fourth(l, m, m)
 
 
 @cache
@@ -89,4 +93,4 @@ def cross_fourth_moment(l: int, m1: int, m2: int) -> sp.Expr:
     check_degree_order(l, m1)
     check_degree_order(l, m2)
     a, b = sorted((m1, m2))
-    return sp.nsimplify(_fourth(l, a, b))
+    return _fourth(l, a, b)
