@@ -118,6 +118,8 @@ BAD = [
     (["value", "anisotropy", "--N", "4", "--omega", "1"], "needs K"),
     (["value", "S", "--N", "4", "--omega", "1", "--n", "5"], "n=5 must be at most N=4"),
     (["torus", "1/4", "y"], "omega component 'y' is not a number"),
+    (["value", "mean", "--N", "4", "--omega", "3 4"], "omega='3 4' has two numbers side by side"),  # not 12
+    (["torus", "1/4 1/2", "0"], "omega component '1/4 1/2' has two numbers side by side"),  # not 1/8
     (["value", "mean", "--N", "4", "--omega", "1", "--time-limit", "0.5"], "time-limit"),
     (["torus", "1/4", "1/2", "--digits", "2000"], "digits=2000 must be an integer >= 1 and <= 1000"),
 ]
@@ -129,3 +131,15 @@ def test_bad_input_is_one_line_and_exit_2(argv, needle):
     assert done.returncode == 2, done.stderr
     assert done.stdout == "" and "Traceback" not in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1 and needle in done.stderr, done.stderr
+
+
+def test_a_number_times_a_constant_is_a_product_but_two_numbers_side_by_side_are_refused():
+    import sympy as sp
+
+    from whitenoise_verify.derivations.errors import InvalidArgument
+    from whitenoise_verify.derivations.values import exact_number
+
+    assert exact_number("2 pi") == 2 * sp.pi and exact_number(" 3*4 ") == 12 and exact_number("1.5") == sp.Rational(3, 2)
+    for text in ("3 4", "1/4 1/2", "0.5 .5", "2 pi 3", "sqrt(2) 2"):
+        with pytest.raises(InvalidArgument, match="two numbers side by side"):
+            exact_number(text)
