@@ -13,7 +13,7 @@ import trimesh
 
 from whitenoise_verify.commands.cli import main
 from whitenoise_verify.derivations.errors import InvalidArgument
-from whitenoise_verify.numeric.surfaces.meshfiles import read_mesh_file
+from whitenoise_verify.numeric.surfaces.formats import read_mesh_file
 
 
 def quad_torus(major: int = 16, minor: int = 8):

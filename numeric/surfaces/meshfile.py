@@ -2,7 +2,7 @@
 
 Point files are read by ``numeric.pointsets.pointfiles``.
 
-The mesh is read by ``numeric.surfaces.meshfiles`` as tools write it (OBJ with texture
+The mesh is read by ``numeric.surfaces.formats`` as tools write it (OBJ with texture
 coordinates, normals, negative indices, polygons, groups and materials; PLY ASCII and
 binary; OFF; STL ASCII and binary, its corners merged), without repairing anything, so a
 broken mesh reaches ``numeric.surfaces.mesh.check_mesh``, which names the first problem.
@@ -37,7 +37,7 @@ def require_surface_libraries() -> None:
 def read_mesh(path: str):
     """The checked ``numeric.surfaces.mesh.Mesh`` of a mesh file, or a one-line InvalidArgument."""
     from whitenoise_verify.numeric.surfaces.mesh import check_mesh
-    from whitenoise_verify.numeric.surfaces.meshfiles import read_mesh_file
+    from whitenoise_verify.numeric.surfaces.formats import read_mesh_file
 
     suffix = Path(path).suffix.lower()
     if suffix not in MESH_FORMATS:
