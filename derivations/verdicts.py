@@ -370,10 +370,14 @@ def check(claim: Claim) -> Verdict:
     record["limits"] = tuple(limits)
     tried = _tried(claim, found)
     holding = _holding(exact)
+    # "nowhere" is a theorem only where the complete procedure decided every point; after the bounded
+    # search (points of the torus where both frequencies are special) it is what was not found
+    proved = bounded is None and not exact.leaves_out
+    nowhere = "exactly nowhere" if proved else "exactly at no point found"
     domain = claim.stated_domain
     if domain is not None and domain != OMEGA_TO_INFINITY and not sets.within(domain, exact_set):
         where = sets.words(domain, names)
-        holds = f"holds exactly for {words}" if exact_set else "holds exactly nowhere"
+        holds = f"holds exactly for {words}" if exact_set else f"holds {nowhere}"
         reason = f"false as written: fails inside its stated domain ({where}){fails}; {holds}"
         return Verdict(claim.id, FALSE, reason, (words,) if exact_set else (), **record)
     if domain == OMEGA_TO_INFINITY and not found.large_omega and not holding:
@@ -384,7 +388,7 @@ def check(claim: Claim) -> Verdict:
         note = f" ({tried})" if tried else ""
         reason = f"holds exactly for {words}{note}{also}{fails}"
         return Verdict(claim.id, EXACT_UNDER_CONDITION, reason, (words, *limit_words), **record)
-    exactly = f"exactly: {words}" if exact_set else "exactly nowhere"
+    exactly = f"exactly: {words}" if exact_set else nowhere
     if within is not None and within.alternatives:
         fails += f"; within the printed precision +-{claim.precision} exactly for {within.words}"
     if limit_words:
@@ -399,7 +403,8 @@ def check(claim: Claim) -> Verdict:
                     reason += f"; within it exactly for {within.words} (elsewhere a region, not described)"
                 return Verdict(claim.id, ROUNDED, reason, (where,), **record)
     # A relation between omega and N is not a condition, but its points are not "nowhere".
-    where = f"under no condition and in no limit; exactly: {words}" if exact_set else "nowhere, exactly or in a limit"
+    where = (f"under no condition and in no limit; exactly: {words}" if exact_set else
+             "nowhere, exactly or in a limit" if proved else "in no limit, and exactly at no point found")
     return Verdict(claim.id, FALSE, f"holds {where} ({tried}){fails}", (), **record)
 
 

@@ -331,3 +331,15 @@ def test_the_set_object_validates_its_arguments_and_reads_floats_exactly():
         quarters.contains((1, 2))
     with pytest.raises(InvalidArgument, match="finite real"):
         quarters.contains(float("nan"))
+
+
+def test_nowhere_is_printed_only_where_the_procedure_proved_it():
+    from whitenoise_verify.derivations.claims import claims
+    from whitenoise_verify.derivations.verdicts import check
+
+    by_id = {c.id: c for c in claims()}
+    proved = check(by_id["general_real_K10"])  # 1D: every class and every N decided
+    assert not proved.holds_exactly_on and "exactly nowhere" in proved.reason
+    searched = check(by_id["torus_variance_complex"])  # the torus: points where both are special searched, bounded
+    assert not searched.holds_exactly_on and "not decided" in searched.reason
+    assert "nowhere" not in searched.reason and "exactly at no point found" in searched.reason
