@@ -94,6 +94,9 @@ def test_precedence_is_the_usual_one():
     ("E[P^3] = 1", r"only E\[P\] and E\[P\^2\]"),
     ("E[P] = P", "unexpected 'P'"),
     ("E[P] =", "ends too early"),
+    ("E[P] = 3 4", "the number '4' follows a factor without an operator"),  # was read as 12
+    ("E[P] = 2 pi 3", "the number '3' follows"),
+    ("E[P] = N 2", "the number '2' follows"),
 ])
 def test_bad_statements_are_one_line_errors(text, message):
     with pytest.raises(InvalidArgument, match=message) as error:
@@ -234,3 +237,9 @@ def test_latex_reads_as_sympys_own_latex_parser_reads_it(latex):
     names = {s: {"N": N, "K": K, "n": n, "omega": omega}[s.name] for s in theirs.free_symbols}
     ours = statement_of(f"E[P] = {latex}", COMPLEX_BASIS).rhs
     assert sp.simplify(theirs.subs(names) - ours) == 0
+
+
+def test_a_number_before_a_factor_is_a_product_written_without_an_operator():
+    for text, right in (("E[P] = 2 N", 2 * N), ("E[P] = 2(N-1)", 2 * N - 2), ("E[P] = (N-1)(1/2)", (N - 1) / 2),
+                        ("E[P] = 3*4", 12)):
+        assert sp.expand(statement_of(text, COMPLEX_BASIS).rhs - right) == 0, text

@@ -163,7 +163,23 @@ def parse_tree(text: str) -> lark.Tree:
                               f"unexpected {str(token)!r}") from None
     if _depth(tree) > MAX_TREE_DEPTH:
         raise InvalidArgument(f"statement nests operations deeper than {MAX_TREE_DEPTH}")
+    _refuse_numbers_side_by_side(tree)
     return tree
+
+
+def _refuse_numbers_side_by_side(tree: lark.Tree) -> None:
+    """A product written without '*' whose second factor starts with a number ('3 4', '2 pi 3') is refused:
+    implicit multiplication read '3 4' as 12 silently.  A number first ('2 N', '2(N-1)') is a product."""
+    for node in tree.iter_subtrees():
+        if node.data != "mul" or any(isinstance(c, lark.Token) and c.type == "MUL" for c in node.children):
+            continue
+        first = node.children[-1]
+        while isinstance(first, lark.Tree):
+            first = first.children[0]
+        if isinstance(first, lark.Token) and first.type == "NUMBER":
+            raise InvalidArgument(f"cannot read the statement at column {first.column}: the number {str(first)!r} "
+                                  f"follows a factor without an operator; write '*' between numbers (3*4), "
+                                  f"a number before a name (2 N)")
 
 
 def _depth(tree: lark.Tree) -> int:
