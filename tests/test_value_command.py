@@ -35,7 +35,6 @@ def test_omega_spellings_are_read_as_the_same_exact_rational(spelling):
 
 @pytest.mark.parametrize("omega,expected,w", [("sqrt(2)", "sqrt(2)", sp.sqrt(2)), ("pi/7", "pi/7", sp.pi / 7),
                                               ("3", "3", sp.Integer(3)), ("-7/4", "-7/4", sp.Rational(-7, 4))])
-# a negative fraction is written --omega=-7/4 (argparse takes a bare -7/4 for an option)
 def test_irrational_and_negative_frequencies_and_their_digits(omega, expected, w):
     done = run("value", "second-moment", "--basis", "real", "--N", "5", f"--omega={omega}", "--digits", "40", "--json")
     assert done.returncode == 0, done.stderr
@@ -143,3 +142,16 @@ def test_a_number_times_a_constant_is_a_product_but_two_numbers_side_by_side_are
     for text in ("3 4", "1/4 1/2", "0.5 .5", "2 pi 3", "sqrt(2) 2"):
         with pytest.raises(InvalidArgument, match="two numbers side by side"):
             exact_number(text)
+
+
+def test_a_negative_value_after_its_option_is_a_value_not_an_option():
+    for spelling in (["--omega", "-7/4"], ["--omega=-7/4"]):
+        done = run("value", "mean", "--N", "4", *spelling, "--json")
+        assert done.returncode == 0 and json.loads(done.stdout)["omega"] == "-7/4", done.stderr
+    for text, shown in (("-pi/7", "-pi/7"), ("-sqrt(2)", "-sqrt(2)")):
+        done = run("value", "mean", "--N", "4", "--omega", text, "--json")
+        assert done.returncode == 0 and json.loads(done.stdout)["omega"] == shown, done.stderr
+    done = run("torus", "-1/4", "1/2", "--N", "4")
+    assert done.returncode == 0 and "omega = (-1/4, 1/2)" in done.stdout, done.stderr
+    done = run("value", "mean", "--N", "4", "--omega", "-x")  # not a number: still an unknown option
+    assert done.returncode == 2 and "--omega: expected one argument" in done.stderr

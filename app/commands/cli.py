@@ -35,10 +35,11 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        # A negative number is a value, not an option: `torus -1e5 0.3` (argparse before 3.13 knows
-        # only -5 and -.5 as numbers, so -1e5 would be an unknown option)
+        # A negative number is a value, not an option: `torus -1e5 0.3`, `--omega -7/4`, `-pi/7`,
+        # `-sqrt(2)` (argparse before 3.13 knows only -5 and -.5 as numbers, so the others would be
+        # unknown options). No option of ours starts with a digit, a dot, 'pi(' 'pi/' or 'sqrt'.
         self._negative_number_matcher = re.compile(
-            r"^-(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)$", re.IGNORECASE)
+            r"^-(?:[0-9.].*|(?:pi|sqrt)(?:[(/*].*)?|inf|infinity|nan)$", re.IGNORECASE)
 
     def error(self, message: str) -> None:  # argparse's default prints the whole usage
         raise UsageError(message)

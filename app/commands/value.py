@@ -37,7 +37,7 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "value", help="a quantity at (N, omega), exactly (e.g. 253/128, or a form in pi) and to --digits digits",
         description=f"The exact value of a quantity at one point. Quantities: {names}.",
-        epilog="omega is read exactly: 3, 1/4, 0.25 (= 1/4), 1e-3, sqrt(2), pi/7; a negative one as --omega=-7/4.")
+        epilog="omega is read exactly: 3, 1/4, 0.25 (= 1/4), 1e-3, sqrt(2), pi/7; negative ones too (--omega -7/4).")
     p.add_argument("quantity", metavar="QUANTITY", type=typed("QUANTITY", str, "text", _quantity),
                    help=f"one of: {names}")
     p.add_argument("--basis", choices=("complex", "real"), default="complex", help="default complex")
@@ -57,7 +57,7 @@ def add_parser(subparsers) -> None:
 def _add_torus_parser(subparsers) -> None:
     torus = subparsers.add_parser("torus", help="E[P], E[P^2] and Var P on the torus at a frequency vector, exactly",
                                   epilog="Each component is read exactly: 3, 1/4, 0.25 (= 1/4), sqrt(2), pi/7; "
-                                         "negative ones after the options and --: torus --N 4 -- -1/4 1/2.")
+                                         "negative ones too: torus -1/4 1/2 --N 4.")
     torus.add_argument("omega", nargs="*", help="the frequency vector: two real numbers")
     torus.add_argument("--basis", choices=TORUS_BASES, default="complex")
     torus.add_argument("--N", dest="n_samples", type=typed("N", int, "an integer", at_least_one("N")),
