@@ -286,6 +286,20 @@ def test_white_envelope_spans_the_exact_spread_of_the_radial_mean():
         assert (mean_range[1] - mean_range[0]) / (2 * 1.645 * ref.mean_sd) == pytest.approx(1.0, abs=0.15)
 
 
+def test_white_envelope_reports_its_progress_block_by_block_and_the_result_does_not_depend_on_it(monkeypatch):
+    from whitenoise_verify.numeric.surfaces import bands as bands_module
+    from whitenoise_verify.numeric.surfaces.bands import white_envelope
+
+    basis = eigenbasis(icosphere(2), 8)
+    band_list = bands(basis, 1.0)
+    plain = white_envelope(basis, band_list, 16, 10, 300, seed=0)
+    monkeypatch.setattr(bands_module, "_ENVELOPE_POINTS", 16 * 10 * 64)  # 64 measurements a block
+    done = []
+    tracked = white_envelope(basis, band_list, 16, 10, 300, seed=0, progress=done.append)
+    assert done == [64, 64, 64, 64, 44]
+    assert tracked.shape == plain.shape
+
+
 def test_periodograms_do_not_depend_on_the_chunking(monkeypatch):
     from whitenoise_verify.numeric.surfaces import bands
 

@@ -392,8 +392,12 @@ def run(args) -> int:
         from whitenoise_verify.numeric.surfaces.bands import white_envelope
 
         _announce(basis, "--envelope", args.envelope * runs_k * n_samples, f"--envelope {args.envelope}", n_samples)
-        envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed,
-                                  spaces=[ref.spaces for ref in references])
+        from tqdm import tqdm
+
+        with tqdm(total=args.envelope, desc="--envelope", unit="measurement", file=sys.stderr, delay=1.0,
+                  disable=None) as bar:
+            envelope = white_envelope(basis, band_list, n_samples, runs_k, args.envelope, args.seed,
+                                      spaces=[ref.spaces for ref in references], progress=bar.update)
     per_mode = args.per_mode_anisotropy
     if args.json:
         print(identity.dumps(_as_json(args.mesh, args.files, basis, measured, width, n_samples, runs_k, envelope,

@@ -309,7 +309,7 @@ _ENVELOPE_POINTS = 1 << 20  # points drawn per block of replicas (periodograms t
 
 
 def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs_k: int, replicas: int,
-                   seed: int = 0, spaces: list | None = None) -> np.ndarray:
+                   seed: int = 0, spaces: list | None = None, progress=None) -> np.ndarray:
     """The 5% and 95% quantiles of white noise's radial mean and anisotropy (dB) per band, by Monte Carlo.
 
     ``replicas`` measurements of K sets of N area-uniform points each, in the same basis
@@ -317,7 +317,8 @@ def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, run
     The exact reference gives the expectations; this gives the spread of one
     measurement, which for a band of few modes is wide and skewed in dB.  With ``spaces``
     (per band, its eigenspaces, as in ``BandReference.spaces``) the anisotropy is the
-    basis-independent (Haar) one.  Streams (12, 5, N, K, block).
+    basis-independent (Haar) one.  Streams (12, 5, N, K, block).  ``progress(done)`` is called
+    after each block with the measurements it made (a progress bar's update).
     """
     per_block = max(1, _ENVELOPE_POINTS // (runs_k * n_samples))
     stats = []
@@ -336,5 +337,7 @@ def white_envelope(basis: Eigenbasis, band_list: list[Band], n_samples: int, run
                 per_band.append(np.stack([_haar_statistics(a[r][:, b.modes], spaces[j])[[0, 2]]
                                           for r in range(size)], axis=1))
         stats.append(np.stack(per_band))
+        if progress is not None:
+            progress(size)
     values = np.concatenate(stats, axis=2)  # (bands, 2, replicas)
     return np.quantile(values, ENVELOPE, axis=2).transpose(1, 2, 0)
