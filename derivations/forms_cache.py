@@ -1,10 +1,12 @@
 """The claims' derived forms on disk, so that a cold run need not derive them again.
 
 What is cached is exactly what the derivation computes for each claim: both exact
-sides, the rebuilt statement and the residual threshold.  The file's name carries a
-hash of every source file of ``derivations`` and of the SymPy and Python versions, so
-any change to the derivation (or to SymPy) makes a new file, rebuilt from the
-derivation itself on the next run; nothing in it is ever written by hand.  The tests
+sides, the rebuilt statement and the residual threshold (``forms-*.json``), and what
+checking the claims gave, each row of ``report.rows`` but its recorded expectation
+(``verdicts-*.json``).  The file's name carries a hash of every source file of
+``derivations`` and of the SymPy, mpmath, python-flint, lark and Python versions, so
+any change to the derivation (or to what it computes with) makes a new file, rebuilt
+from the derivation itself on the next run; nothing in it is ever written by hand.  The tests
 check a loaded cache against a fresh derivation.  ``WHITENOISE_VERIFY_NO_CACHE=1``
 turns it off; ``WHITENOISE_VERIFY_CACHE`` names its directory.
 
@@ -34,6 +36,7 @@ import os
 import stat
 import sys
 import tempfile
+from importlib import metadata
 from pathlib import Path
 
 import sympy as sp
@@ -44,6 +47,7 @@ _ROOT = Path(__file__).resolve().parent
 FORMAT = "whitenoise-verify forms cache, version 3"
 MAX_BYTES = 64 << 20  # the derivation's forms take about 1 MiB
 _KEY_BYTES = 32
+_COMPUTES_WITH = ("mpmath", "python-flint", "lark")
 
 
 def source_key() -> str:
@@ -52,6 +56,11 @@ def source_key() -> str:
         digest.update(str(path.relative_to(_ROOT)).encode())
         digest.update(path.read_bytes())
     digest.update(f"sympy {sp.__version__} python {sys.version}".encode())
+    for package in _COMPUTES_WITH:  # the verdicts' sets are computed with these too
+        try:
+            digest.update(f" {package} {metadata.version(package)}".encode())
+        except metadata.PackageNotFoundError:
+            digest.update(f" {package} absent".encode())
     return digest.hexdigest()[:20]
 
 

@@ -3,8 +3,11 @@
 The expected verdicts live in ``claims/expected_verdicts.json``, reviewed by hand
 against the document; a verdict, its condition or its exact set that changes makes
 its row fail.  Claims are checked in two processes where the machine has two cores
-(forked after the shared closed forms exist), and the claims' derived forms come from
-``forms_cache`` when this very derivation has been run before.
+(forked after the shared closed forms exist). The claims' derived forms, and what
+checking them computed (each row but its recorded expectation), come from
+``forms_cache`` when this very derivation has been run before: the cache's key is the
+derivation's source and the versions of what it computes with, so a change to either
+checks every claim again; the tests hold a cached run to a fresh one.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ import json
 import multiprocessing
 import os
 import signal
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from importlib import resources
 from pathlib import Path
 
@@ -179,6 +182,24 @@ def _workers() -> int:
     return min(2, os.cpu_count() or 1)
 
 
+_EXPECTED = {"expected_verdict": "verdict", "expected_condition": "condition", "expected_set": "holds_exactly_on",
+             "expected_within": "within_precision"}  # a row's field: the record's key
+_COMPUTED = tuple(f.name for f in fields(Row) if f.name not in _EXPECTED)
+
+
+def _with_record(computed: dict, record: dict) -> Row:
+    return Row(**computed, **{name: record.get(key) for name, key in _EXPECTED.items()})
+
+
+def _cached_rows(expected: dict[str, dict]) -> list[Row] | None:
+    cached = forms_cache.load("verdicts")
+    ids = [c.id for c in claims()]
+    if not (isinstance(cached, dict) and list(cached) == ids
+            and all(isinstance(v, dict) and set(v) == set(_COMPUTED) for v in cached.values())):
+        return None
+    return [_with_record(cached[i], expected.get(i, {})) for i in ids]
+
+
 def rows(workers: int | None = None, tick=None) -> list[Row]:
     """Every claim's row, in document order; ``workers`` processes (default: 2 where there are 2 cores).
 
@@ -186,10 +207,17 @@ def rows(workers: int | None = None, tick=None) -> list[Row]:
     """
     expected = expected_verdicts()
     forms = derived_forms()
+    table = _cached_rows(expected)
+    if table is not None:
+        for _ in table:
+            (tick or (lambda: None))()
+        return table
     _SHARED.update(expected=expected, forms=forms)
     order = sorted(range(len(claims())), key=lambda i: claims()[i].equation != "2D")  # slowest first
     done = dict(zip(order, in_workers(_row_at, order, workers, tick)))
-    return [done[i] for i in range(len(claims()))]
+    table = [done[i] for i in range(len(claims()))]
+    forms_cache.store({r.id: {name: getattr(r, name) for name in _COMPUTED} for r in table}, "verdicts")
+    return table
 
 
 def in_workers(function, items, workers: int | None = None, tick=None) -> list:

@@ -43,9 +43,24 @@ def fresh_rows(tmp_path_factory):
 
 def test_a_cached_run_gives_the_same_rows_as_a_fresh_derivation(cache, fresh_rows):
     first = report.rows()
-    assert forms_cache.path().exists()
-    second = report.rows()
+    assert forms_cache.path().exists() and forms_cache.path("verdicts").exists()
+    second = report.rows()  # forms and verdicts both from the cache
     assert [r.as_json() for r in first] == [r.as_json() for r in second] == fresh_rows
+
+
+def test_cached_verdicts_are_read_only_for_this_very_derivation(cache, fresh_rows, monkeypatch):
+    report.rows()
+    verdicts = forms_cache.load("verdicts")
+    assert set(verdicts) == {c.id for c in claims()}
+    # a signed entry is believed (the key is the user's), so what decides is that its name is this source's:
+    forms_cache.store({**verdicts, "eq1": {**verdicts["eq1"], "verdict": "exact"}}, "verdicts")
+    assert report.rows()[0].verdict == "exact"
+    monkeypatch.setattr(forms_cache, "source_key", lambda: "another-derivation")  # a changed source file
+    _forget_forms()
+    assert [r.as_json() for r in report.rows()] == fresh_rows
+    # the record is never cached: a changed expectation shows at once
+    monkeypatch.setattr(report, "expected_verdicts", lambda: {"eq1": {"verdict": "exact"}})
+    assert not report.rows()[0].matches
 
 
 @pytest.fixture(scope="module")
