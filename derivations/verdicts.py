@@ -238,7 +238,9 @@ def exact_set(d: sp.Expr, components: tuple[sp.Symbol, ...], names: tuple[str, .
     found = zeros.zero_set(d, components, N)
     if sets.everywhere(found.alternatives):
         return sets.ExactSet.of(found.alternatives, names), found
-    note = f"classes r/q + Z with q > {found.max_q} (only q <= {found.max_q} and some irrational points were tried)"
+    note = (f"classes r/q + Z with q > {found.max_q} and the other irrational points (the statement is outside the "
+            f"complete procedure, e.g. a rate that is irrational or depends on N: only q <= {found.max_q} and some "
+            f"irrational points were tried)")
     if len(components) == 2:
         slices = _torus_slices(d, components, names)
         if slices is not None:

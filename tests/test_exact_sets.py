@@ -343,3 +343,29 @@ def test_nowhere_is_printed_only_where_the_procedure_proved_it():
     searched = check(by_id["torus_variance_complex"])  # the torus: points where both are special searched, bounded
     assert not searched.holds_exactly_on and "not decided" in searched.reason
     assert "nowhere" not in searched.reason and "exactly at no point found" in searched.reason
+
+
+def test_a_set_that_leaves_points_undecided_says_so_and_never_answers_false_outside():
+    from whitenoise_verify import check
+    from whitenoise_verify.derivations.claims import claims
+    from whitenoise_verify.derivations.verdicts import check as check_claim
+
+    # outside the complete procedure: N^N holds at N = 1 for every omega, omega^omega at omega = 1
+    for statement, point, n_samples in (("E[P] = N^N", "3/10", 1), ("E[P] = omega^omega", 1, 4),
+                                        ("E[P] = 1 + (N-1)*sinc(pi*omega)^2 + cos(2*pi*N*omega) - 1", 1, 4)):
+        result = check(statement)
+        assert result.set.leaves_out and result.contains(point, N=n_samples) is None, statement
+    assert check("E[P] = N^N").set.words == "no point found"
+    # the torus: Var P = 2 (cos-cos) holds at (1/2, 0.23584290696...) for N = 4, on a curve not solved
+    cos_cos = check_claim({c.id: c for c in claims()}["torus_variance_cos_cos"]).set
+    assert cos_cos.words == "no point found" and cos_cos.contains((Fraction(1, 2), 0.2358429069633825), 4) is None
+    # a complete set still answers False outside, and "nowhere" only when proved
+    complete = check("Var[P] = 1 - 1/N")
+    assert not complete.set.leaves_out and complete.contains("3/10", N=4) is False
+    assert check("E[P] = 2 + (N-1)*sinc(pi*omega)^2").set.words == "nowhere"
+
+
+def test_no_point_found_reads_back_as_the_empty_set():
+    from whitenoise_verify.derivations.sets import read_condition
+
+    assert read_condition("no point found").json == [] == read_condition("nowhere").json

@@ -106,6 +106,7 @@ class Outcome:
     seconds: float
     expected: dict = field(default_factory=dict)
     within_precision: list | None = None  # with --precision: where |lhs - rhs| is within it, exactly
+    not_decided: tuple = ()  # what the set leaves undecided, in words (empty: the set is complete)
 
     def where(self) -> str:
         return f"{'torus, ' if self.torus else ''}{self.basis} basis"
@@ -130,8 +131,9 @@ class Outcome:
         return [str(d) for d in self.differences()]
 
     def as_json(self) -> dict:
-        out = {k: v for k, v in self.__dict__.items() if k not in ("expected", "holds_under")}
+        out = {k: v for k, v in self.__dict__.items() if k not in ("expected", "holds_under", "not_decided")}
         out["holds_under"] = list(self.holds_under)
+        out["not_decided"] = list(self.not_decided)
         if self.expected:
             out["expected"] = self.expected
             out["changes"] = self.changes()
@@ -212,7 +214,8 @@ def decide(claim, text: str, spelling: str, basis: str, torus: bool, expected: d
         holds_under=tuple(verdict.holds_under), holds_exactly_on=sets.as_json(verdict.holds_exactly_on),
         holds_on_text=verdict.holds_on, latex=forms,
         seconds=time.perf_counter() - start, expected=expected or {},
-        within_precision=verdict.within_precision.json if verdict.within_precision is not None else None)
+        within_precision=verdict.within_precision.json if verdict.within_precision is not None else None,
+        not_decided=tuple(verdict.set.leaves_out))
 
 
 def _statement_text(outcome: Outcome) -> str:
@@ -221,6 +224,7 @@ def _statement_text(outcome: Outcome) -> str:
         f"            (read from {outcome.spelling} {outcome.text!r}; {outcome.where()})",
         f"verdict     {outcome.verdict}",
         f"holds on    {outcome.holds_on}",
+        *([f"not decided {'; '.join(outcome.not_decided)}"] if outcome.not_decided else []),
         f"exact set   {json.dumps(outcome.holds_exactly_on)}",
         f"reason      {outcome.reason}",
         f"LaTeX       {outcome.latex['statement']}",

@@ -154,6 +154,9 @@ def everywhere(alternatives) -> bool:
                for a in alternatives)
 
 
+NOTHING_FOUND = "no point found"  # the words of an empty set that is not complete (never "nowhere")
+
+
 @dataclass(frozen=True, eq=False)
 class ExactSet:
     """Where a statement holds, as a union of ``Alternative``; ``names`` name the components."""
@@ -192,7 +195,13 @@ class ExactSet:
 
     @property
     def words(self) -> str:
-        """The set in words: "omega a nonzero integer or 4 omega an odd integer"."""
+        """The set in words: "omega a nonzero integer or 4 omega an odd integer".
+
+        An empty set is "nowhere" only where it is complete (a theorem); an empty set that
+        leaves points undecided is "no point found".
+        """
+        if not self.alternatives and self.leaves_out:
+            return NOTHING_FOUND
         return words(self.alternatives, self.names)
 
     @property
@@ -226,7 +235,8 @@ class ExactSet:
             if all(x is True for x in answers):
                 return True
             unknown |= any(x is None for x in answers) and not any(x is False for x in answers)
-        return None if unknown else False
+        # outside every alternative: a theorem only where the set leaves nothing out, else undecided
+        return None if unknown or self.leaves_out else False
 
     @property
     def everywhere(self) -> bool:

@@ -396,8 +396,12 @@ class _Reader:
         return _Part(name.value, Relation(""), EVERY_N, start.at)
 
     def no_roots(self):
-        """'no omega (roots of EQ; what is left out)': a search that found no root."""
-        self.take()
+        """'no omega (roots of EQ; what is left out)': a search that found no root; 'no point found': the
+        empty set of a search that leaves points undecided (read as the empty set: completeness is not compared)."""
+        start = self.take()
+        if self.accept("word", "point"):
+            self.expect("word", "found", what="'found' (no point found)")
+            return _AnyOf((), start.at)
         name = self.expect("name", what="a name")
         equation, complete, pattern, period = note(self.expect("paren", what="'(roots of EQUATION; ...)'"))
         return _Part(name.value, Roots(equation, (), period, complete, pattern), EVERY_N, name.at)

@@ -30,8 +30,8 @@ _TOKEN = re.compile(r"""
   | (?P<word>[A-Za-z]+(?:-[A-Za-z]+)?|[∈∉])
 """, re.VERBOSE)
 _WORDS = {"a", "an", "all", "and", "any", "at", "between", "but", "different", "each", "even", "every",
-          "everywhere", "except", "for", "from", "holds", "in", "integer", "is", "isolated", "multiple", "no",
-          "nonnegative", "nonzero", "not", "nowhere", "number", "odd", "of", "or", "other", "positive",
+          "everywhere", "except", "for", "found", "from", "holds", "in", "integer", "is", "isolated", "multiple", "no",
+          "nonnegative", "nonzero", "not", "nowhere", "number", "odd", "of", "or", "other", "point", "positive",
           "possibly", "prime", "real", "relation", "than", "theta", "to", "where"}
 ADJECTIVES = ("nonzero", "positive", "nonnegative", "even", "odd")
 
