@@ -21,7 +21,7 @@ import sympy as sp
 from whitenoise_verify.derivations import identities, sets, zeros
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.sets import procedure, rounding
-from whitenoise_verify.derivations.model import K, N, omega, x
+from whitenoise_verify.derivations.model import K, N, n, omega, x
 
 EXACT = "exact"
 EXACT_UNDER_CONDITION = "exact under condition"
@@ -226,7 +226,19 @@ class _Findings:
     N_alone: bool  # omega-free d with lim_{N -> oo} d = 0
 
 
+_FREE_N_TERMS = ("N where the statement holds only for the sample counts n <= N that exist (at N = 1 only n = 1): "
+                 "the set takes n free")
+
+
 def exact_set(d: sp.Expr, components: tuple[sp.Symbol, ...], names: tuple[str, ...]):
+    """The set where d vanishes (and what it leaves out), with what a free sample count n leaves undecided."""
+    found, bounded = _exact_set(d, components, names)
+    if n in d.free_symbols and n not in components:  # R(n), S(n): n runs over 1..N, the procedure over every n
+        found = sets.ExactSet.of(found.alternatives, names, (*found.leaves_out, _FREE_N_TERMS))
+    return found, bounded
+
+
+def _exact_set(d: sp.Expr, components: tuple[sp.Symbol, ...], names: tuple[str, ...]):
     """The set where d vanishes: the complete procedure in 1D, else the bounded search (and what it leaves out)."""
     if len(components) == 1:
         try:

@@ -369,3 +369,14 @@ def test_no_point_found_reads_back_as_the_empty_set():
     from whitenoise_verify.derivations.sets import read_condition
 
     assert read_condition("no point found").json == [] == read_condition("nowhere").json
+
+
+def test_a_statement_in_the_sample_count_n_leaves_the_small_N_undecided():
+    from whitenoise_verify import check
+
+    # R(n) = R(n-1) + 1/N: at N = 1 the only n is 1, where it holds for every omega (R(1) = 1/N)
+    step = check("R(n) = R(n-1) + 1/N")
+    assert any("n <= N" in note for note in step.set.leaves_out)
+    assert step.contains("3/10", N=1) is None and step.contains(1, N=4) is True
+    assert "every other omega and N proved to fail" not in step.reason and "not decided: N where" in step.reason
+    assert check("R(1) = R(0) + 1/N").verdict == "exact"
