@@ -92,7 +92,7 @@ def expression(quantity: str, basis: str, runs: int | None = None) -> sp.Expr:
     quantity, basis = check_quantity(quantity), check_basis(basis)
     if quantity in ("anisotropy", "anisotropy_db"):
         if runs is None:
-            raise InvalidArgument(f"quantity={quantity!r} needs K, the number of averaged periodograms (K=10)")
+            raise InvalidArgument(f"quantity={quantity!r} needs K, the number of averaged periodograms (no default; the document uses K=10)")
         form = anisotropy if quantity == "anisotropy" else anisotropy_db
         return form(basis, _integer(runs, "K", 1))
     if runs is not None:

@@ -156,3 +156,16 @@ def test_check_runs_without_the_numeric_layer():
             "print(sorted(m for m in ('numpy', 'whitenoise_verify.numeric', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_the_text_output_says_what_s_k_stands_for_where_it_uses_it(capsys):
+    from whitenoise_verify.commands.cli import main
+
+    assert main(["check", "Var[P] = 1 - 1/N"]) == 0
+    out = capsys.readouterr().out
+    assert "s_{1}" in out and "where s_{k} = sinc(k pi omega)" in out
+    assert main(["check", "E[P] = 1", "--torus"]) == 0
+    assert "where s_{k}^{(i)} = sinc(k pi omega_i)" in capsys.readouterr().out
+    assert main(["check", "E[P] = N"]) == 0  # E[P] = 1 + (N-1) s_1^2: uses it too; a statement without s_k:
+    assert main(["check", "R(1) = R(0) + 1/N"]) == 0
+    assert "where s_{k}" not in capsys.readouterr().out.split("statement   R(1)")[-1]

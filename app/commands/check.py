@@ -231,6 +231,10 @@ def _statement_text(outcome: Outcome) -> str:
         f"exact lhs   {outcome.latex['exact_lhs']}",
         f"exact rhs   {outcome.latex['exact_rhs']}",
     ]
+    exact = outcome.latex["exact_lhs"] + outcome.latex["exact_rhs"]
+    if "s_{" in exact:  # the shorthand of derivation.tex and the style file, said where it is used
+        lines.append("            where " + ("s_{k}^{(i)} = sinc(k pi omega_i)" if outcome.torus
+                                                 else "s_{k} = sinc(k pi omega)"))
     if outcome.expected:
         changes = outcome.changes()
         lines.append("expected    " + ("DIFFERS: " + "; ".join(changes) if changes else "met"))
