@@ -153,3 +153,26 @@ def test_binary_and_bom_point_files_read_as_the_rings_commands_read_them(sphere_
     binary = tmp_path / "binary.txt"
     binary.write_bytes(b"\x00\x01\x02 not points")
     one_line_error(capsys, ["surface-rings", mesh, str(binary)], f"{binary}: a binary file")
+
+
+def test_check_and_envelope_show_a_progress_bar_that_ends_full(sphere_dir, tmp_path, capsys, monkeypatch):
+    import tqdm
+
+    bars = []
+
+    class Recorded(tqdm.tqdm):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **{**kwargs, "disable": False})
+            bars.append(self)
+
+    monkeypatch.setattr(tqdm, "tqdm", Recorded)
+    mesh = str(sphere_dir / "sphere.ply")
+    assert main(["surface-rings", mesh, "--modes", "6", "--check", "300", "--json"]) == 0
+    check_bars = [b for b in bars if b.desc == "--check"]
+    assert len(check_bars) == 1 and check_bars[0].n == check_bars[0].total > 300  # every N and the bands
+    assert main(["surface-rings", mesh, "--generate", str(tmp_path / "sets"), "--N", "64", "--K", "3"]) == 0
+    sets = sorted(str(p) for p in (tmp_path / "sets").iterdir())
+    assert main(["surface-rings", mesh, *sets, "--modes", "6", "--envelope", "40"]) == 0
+    (envelope,) = [b for b in bars if b.desc == "--envelope"]
+    assert envelope.n == envelope.total == 40
+    capsys.readouterr()

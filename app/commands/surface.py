@@ -161,10 +161,16 @@ CHECK_N = (2, 16)
 
 def _check(basis, band_list, runs: int, seed: int, as_json: bool) -> int:
     """The Monte Carlo check of the discrete modes and bands on the user's mesh: exit 0 when it comes out as it must."""
+    from tqdm import tqdm
+
     from whitenoise_verify.numeric.surfaces.checks import band_checks, decide, mode_checks
 
-    checks = [c for n in CHECK_N for c in mode_checks(basis, n, runs, seed, control_kappa=3.0 if n == 2 else None)]
-    checks += band_checks(basis, band_list, CHECK_N[0], runs, seed)
+    banded = any(len(b.modes) > 1 for b in band_list)
+    with tqdm(total=runs * (len(CHECK_N) + banded), desc="--check", unit="set", file=sys.stderr, delay=1.0,
+              disable=None) as bar:
+        checks = [c for n in CHECK_N for c in mode_checks(basis, n, runs, seed, control_kappa=3.0 if n == 2 else None,
+                                                          progress=bar.update)]
+        checks += band_checks(basis, band_list, CHECK_N[0], runs, seed, progress=bar.update)
     decided, z_crit = decide(checks)
     ok = all(c.ok for c in decided)
     if as_json:

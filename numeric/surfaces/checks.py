@@ -28,8 +28,11 @@ _BLOCK = 4096
 CONTROL_KAPPA = 3.0
 
 
-def _blocks(basis: Eigenbasis, n_samples: int, runs: int, seed: int, purpose: int, columns) -> Moments:
-    """Moments of columns(P) over ``runs`` sets of N area-uniform points, block by block."""
+def _blocks(basis: Eigenbasis, n_samples: int, runs: int, seed: int, purpose: int, columns, progress=None) -> Moments:
+    """Moments of columns(P) over ``runs`` sets of N area-uniform points, block by block.
+
+    ``progress(sets)`` is called after each block with the point sets it drew (a progress bar's update).
+    """
     parts = []
     for block, start in enumerate(range(0, runs, _BLOCK)):
         size = min(_BLOCK, runs - start)
@@ -37,25 +40,29 @@ def _blocks(basis: Eigenbasis, n_samples: int, runs: int, seed: int, purpose: in
         triangles, barycentric = area_uniform(basis.mesh, rng, size * n_samples)
         p = periodograms(basis, triangles.reshape(size, n_samples), barycentric.reshape(size, n_samples, 3))
         parts.append(Moments.of(columns(p)))
+        if progress is not None:
+            progress(size)
     return merge_all(parts)
 
 
-def simulate_modes(basis: Eigenbasis, n_samples: int, runs: int, seed: int = 0) -> Moments:
+def simulate_modes(basis: Eigenbasis, n_samples: int, runs: int, seed: int = 0, progress=None) -> Moments:
     """Moments of (P_i, P_i^2), columns (P, P^2) per mode."""
-    return _blocks(basis, n_samples, runs, seed, 1, lambda p: np.stack([p, p * p], axis=2).reshape(len(p), -1))
+    return _blocks(basis, n_samples, runs, seed, 1, lambda p: np.stack([p, p * p], axis=2).reshape(len(p), -1),
+                   progress)
 
 
-def simulate_bands(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs: int, seed: int = 0) -> Moments:
+def simulate_bands(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs: int, seed: int = 0,
+                   progress=None) -> Moments:
     """Moments of the unbiased variance over each band of one set's P (K = 1), one column per band."""
     return _blocks(basis, n_samples, runs, seed, 4,
-                   lambda p: np.stack([p[:, b.modes].var(axis=1, ddof=1) for b in band_list], axis=1))
+                   lambda p: np.stack([p[:, b.modes].var(axis=1, ddof=1) for b in band_list], axis=1), progress)
 
 
 def mode_checks(basis: Eigenbasis, n_samples: int, runs: int, seed: int = 0,
-                control_kappa: float | None = CONTROL_KAPPA) -> list[Check]:
+                control_kappa: float | None = CONTROL_KAPPA, progress=None) -> list[Check]:
     """E[P] and Var P of every mode at N, and (unless None) the control on the lowest-kappa mode."""
     mean, variance, _ = _closed_forms()
-    moments = simulate_modes(basis, n_samples, runs, seed)
+    moments = simulate_modes(basis, n_samples, runs, seed, progress)
     k = kappas(basis)
     control = int(np.argmin(k))  # farthest from 3: the most resolvable
     checks = []
@@ -72,12 +79,13 @@ def mode_checks(basis: Eigenbasis, n_samples: int, runs: int, seed: int = 0,
     return checks
 
 
-def band_checks(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs: int, seed: int = 0) -> list[Check]:
+def band_checks(basis: Eigenbasis, band_list: list[Band], n_samples: int, runs: int, seed: int = 0,
+                progress=None) -> list[Check]:
     """The variance over each band of two or more modes (K = 1), and the control on the largest band."""
     band_list = [b for b in band_list if len(b.modes) > 1]
     if not band_list:
         return []
-    moments = simulate_bands(basis, band_list, n_samples, runs, seed)
+    moments = simulate_bands(basis, band_list, n_samples, runs, seed, progress)
     c = fourth_moments(basis)
     largest = max(range(len(band_list)), key=lambda j: len(band_list[j].modes))
     checks = []
