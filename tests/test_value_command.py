@@ -117,8 +117,8 @@ BAD = [
     (["value", "anisotropy", "--N", "4", "--omega", "1"], "needs K"),
     (["value", "S", "--N", "4", "--omega", "1", "--n", "5"], "n=5 must be at most N=4"),
     (["torus", "1/4", "y"], "omega component 'y' is not a number"),
-    (["value", "mean", "--N", "4", "--omega", "3 4"], "omega='3 4' has two numbers side by side"),  # not 12
-    (["torus", "1/4 1/2", "0"], "omega component '1/4 1/2' has two numbers side by side"),  # not 1/8
+    (["value", "mean", "--N", "4", "--omega", "3 4"], "omega='3 4' is not a number (cannot read the statement at column 3: the number '4' follows a factor"),  # not 12
+    (["torus", "1/4 1/2", "0"], "omega component '1/4 1/2' is not a number (cannot read the statement at column 5: the number '1' follows"),  # not 1/8
     (["value", "mean", "--N", "4", "--omega", "1", "--time-limit", "0.5"], "time-limit"),
     (["torus", "1/4", "1/2", "--digits", "2000"], "digits=2000 must be an integer >= 1 and <= 1000"),
 ]
@@ -140,7 +140,7 @@ def test_a_number_times_a_constant_is_a_product_but_two_numbers_side_by_side_are
 
     assert exact_number("2 pi") == 2 * sp.pi and exact_number(" 3*4 ") == 12 and exact_number("1.5") == sp.Rational(3, 2)
     for text in ("3 4", "1/4 1/2", "0.5 .5", "2 pi 3", "sqrt(2) 2"):
-        with pytest.raises(InvalidArgument, match="two numbers side by side"):
+        with pytest.raises(InvalidArgument, match="follows a factor without an operator"):
             exact_number(text)
 
 

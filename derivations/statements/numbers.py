@@ -66,9 +66,6 @@ def _who(name: str, text: object) -> str:
     return f"{name} {text!r}" if " " in name else f"{name}={text!r}"
 
 
-_SIDE_BY_SIDE = re.compile(r"[\w.)]\s+[0-9.]")
-
-
 def real_number(text: object, name: str = "omega") -> sp.Expr:
     """The exact real number the text spells: a SymPy Rational or an exact expression (``sqrt(2)``, ``pi/7``).
 
@@ -92,9 +89,6 @@ def real_number(text: object, name: str = "omega") -> sp.Expr:
         raise InvalidArgument(f"{_who(name, stripped[:20] + '...')} is longer than {MAX_TEXT} characters")
     if _NOT_FINITE.fullmatch(stripped):
         raise InvalidArgument(f"{who} must be a finite real number")
-    if _SIDE_BY_SIDE.search(stripped):  # '3 4' read as 12 and '1/4 1/2' as 1/8 by implicit multiplication
-        raise InvalidArgument(f"{who} has two numbers side by side; give one number (a product as '3*4', "
-                              f"a torus point as two arguments)")
     value = _literal(stripped, who)
     if value is None:
         value = _expression(stripped, who)
