@@ -278,17 +278,8 @@ def test_spectrum_figure_shows_points_on_the_exact_curves_and_the_document_level
     assert "seed 0" in " ".join(t.get_text() for t in spectrum.texts)
 
 
-def test_plot_command_writes_every_figure_with_a_progress_bar_that_ends_full(tmp_path, monkeypatch):
-    import tqdm
-
-    bars = []
-
-    class Recorded(tqdm.tqdm):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **{**kwargs, "disable": False})
-            bars.append(self)
-
-    monkeypatch.setattr(tqdm, "tqdm", Recorded)
+def test_plot_command_writes_every_figure_with_a_progress_bar_that_ends_full(tmp_path, progress_bars):
+    bars = progress_bars
     assert main(["plot", "-o", str(tmp_path / "new" / "dir")]) == 0  # the directory is made, as latex -o does
     out = tmp_path / "new" / "dir"
     for name in ("radial-mean-anisotropy", "sufficiently-large-omega", "sphere-per-degree", "torus-rings"):

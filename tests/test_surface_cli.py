@@ -155,17 +155,8 @@ def test_binary_and_bom_point_files_read_as_the_rings_commands_read_them(sphere_
     one_line_error(capsys, ["surface-rings", mesh, str(binary)], f"{binary}: a binary file")
 
 
-def test_check_and_envelope_show_a_progress_bar_that_ends_full(sphere_dir, tmp_path, capsys, monkeypatch):
-    import tqdm
-
-    bars = []
-
-    class Recorded(tqdm.tqdm):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **{**kwargs, "disable": False})
-            bars.append(self)
-
-    monkeypatch.setattr(tqdm, "tqdm", Recorded)
+def test_check_and_envelope_show_a_progress_bar_that_ends_full(sphere_dir, tmp_path, capsys, progress_bars):
+    bars = progress_bars
     mesh = str(sphere_dir / "sphere.ply")
     assert main(["surface-rings", mesh, "--modes", "6", "--check", "300", "--json"]) == 0
     check_bars = [b for b in bars if b.desc == "--check"]
