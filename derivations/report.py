@@ -207,10 +207,10 @@ def rows(workers: int | None = None, tick=None) -> list[Row]:
     """
     expected = expected_verdicts()
     forms = derived_forms()
-    table = _cached_rows(expected)
+    table = _cached_rows(expected)  # the forms above are adopted either way: later steps (latex) use them
     if table is not None:
-        for _ in table:
-            (tick or (lambda: None))()
+        for _ in table if tick else ():
+            tick()
         return table
     _SHARED.update(expected=expected, forms=forms)
     order = sorted(range(len(claims())), key=lambda i: claims()[i].equation != "2D")  # slowest first

@@ -384,9 +384,9 @@ def check(claim: Claim) -> Verdict:
     record["limits"] = tuple(limits)
     tried = _tried(claim, found)
     holding = _holding(exact)
-    # "nowhere" is a theorem only where the complete procedure decided every point; after the bounded
-    # search (points of the torus where both frequencies are special) it is what was not found
-    proved = bounded is None and not exact.leaves_out
+    # "nowhere" is a theorem only where the set leaves nothing undecided (the bounded search, a free n,
+    # a statement outside the procedure all leave something out); else it is what was not found
+    proved = not exact.leaves_out
     nowhere = "exactly nowhere" if proved else "exactly at no point found"
     domain = claim.stated_domain
     if domain is not None and domain != OMEGA_TO_INFINITY and not sets.within(domain, exact_set):
