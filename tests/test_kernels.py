@@ -12,6 +12,7 @@ from whitenoise_verify.numeric.spectra.direct import direct_periodogram, naive_p
 from whitenoise_verify.numeric.spectra.phase import fractional_turns
 from whitenoise_verify.numeric.spectra.periodogram import periodogram
 from whitenoise_verify.numeric.spectra.lattice import LATTICE_EPS, plan_lattices
+from whitenoise_verify.numeric.spectra.plans import achievable_eps
 
 OMEGAS = np.array([0.0, 1e-7, 0.3, 1.5, 7.0, 40.25, 1000.5, 12345678.9, 1e8 - 0.25, 1e8, 1e8 + 0.37])
 
@@ -159,10 +160,55 @@ def test_fast_periodogram_matches_its_direct_twin(basis, case):
     samples = np.random.default_rng(9).random((2, 400))
     fast = periodogram(basis, samples, omegas)
     slow = direct_periodogram(basis, samples, omegas)
-    # finufft's error on F is about eps * sum |c_j| = eps N; the Taylor coefficients sum to at most
-    # e^(pi/2) < 5, and P = |F|^2 / N then errs by about 2 |F| (5 eps N) / N; 10 covers eps being a target.
-    bound = 10 * 5 * LATTICE_EPS * 2 * np.sqrt(slow * 400) * np.sqrt(2) + 1e-12
+    # finufft's error on F is about eps * sum |c_j| = eps N, eps what the longest lattice's plan asked for;
+    # the Taylor coefficients sum to at most e^(pi/2) < 5, and P = |F|^2 / N then errs by about
+    # 2 |F| (5 eps N) / N; 10 covers eps being a target.
+    eps = max(achievable_eps(LATTICE_EPS, (2 * int(np.max(np.abs(k))) + 1,)) for _, _, _, k, _ in lattices)
+    bound = 10 * 5 * eps * 2 * np.sqrt(slow * 400) * np.sqrt(2) + 1e-12
     assert np.all(np.abs(fast - slow) <= bound)
+
+
+@pytest.mark.parametrize("basis", ["complex", "real"])
+@pytest.mark.parametrize("omegas", [3 + 0.37 * np.arange(2000), np.random.default_rng(5).uniform(0.1, 5000, 2000)],
+                         ids=["progression", "arbitrary"])
+def test_the_public_periodogram_equals_the_direct_sum_at_2000_frequencies(basis, omegas):
+    """finufft 2.6 refused the lattice's 1e-13 on 2001 modes; every allowed version must give these."""
+    samples = np.random.default_rng(4).random((3, 300))
+    fast = periodogram(basis, samples, omegas)
+    slow = direct_periodogram(basis, samples, omegas)
+    lattices, _ = plan_lattices(omegas, 300)
+    eps = max([achievable_eps(LATTICE_EPS, (2 * int(np.max(np.abs(k))) + 1,)) for _, _, _, k, _ in lattices],
+              default=0.0)
+    bound = 10 * 5 * eps * 2 * np.sqrt(slow * 300) * np.sqrt(2) + 1e-12  # as in the test above
+    assert np.all(np.abs(fast - slow) <= bound)
+
+
+@pytest.mark.parametrize("modes", [(11,), (2001,), (4097,), (131073,), (2003, 2003)])
+def test_every_plan_size_the_suite_makes_is_accepted_and_delivers_the_tolerance_it_asks_for(modes):
+    """The longest plans: the lattice, the pooled checks (4 K + 1), the control variates (2 k + 1, k <= 65536),
+    torus rings at --rings 1000; each against the direct sum of its modes, error within eps x sum |c_j|."""
+    from whitenoise_verify.numeric.spectra.plans import type1_plan
+
+    rng = np.random.default_rng(len(modes) * 7 + modes[0])
+    points = rng.uniform(-np.pi, np.pi, (len(modes), 40))
+    strengths = rng.standard_normal(40) + 1j * rng.standard_normal(40)
+    eps = achievable_eps(1e-13, modes)
+    plan = type1_plan(modes, 1e-13)
+    plan.setpts(*points)
+    fast = plan.execute(strengths)
+    # a sample of the modes by the direct sum exp(-i k . x): the corners, the centre, and random ones
+    index = [tuple(rng.integers(0, m, 60)) for m in modes]
+    index = tuple(np.concatenate([[0, m - 1, m // 2], i]) for i, m in zip(index, modes))
+    k = [i - m // 2 for i, m in zip(index, modes)]
+    with mpmath.workdps(30):  # k x in double precision would be off by 1e-11 at |k| = 65536
+        x = [[mpmath.mpf(float(v)) for v in xd] for xd in points]
+        c = [mpmath.mpc(complex(v)) for v in strengths]
+        slow = np.array([complex(mpmath.fsum(cj * mpmath.expj(-mpmath.fsum(int(kd[i]) * xd[j] for kd, xd in zip(k, x)))
+                                             for j, cj in enumerate(c)))
+                         for i in range(len(k[0]))])
+    # eps is finufft's target for the relative l2 error, not a bound on each mode: 2.6's edge modes reach
+    # 1.2 eps sum |c_j| (measured), so 10, as in the lattice test above
+    assert np.max(np.abs(fast[index] - slow)) <= 10 * eps * np.abs(strengths).sum()
 
 
 def test_a_lone_frequency_goes_to_the_direct_sum():

@@ -241,7 +241,7 @@ def test_bands_know_when_the_last_one_is_cut():
 def test_the_inertia_count_matches_a_dense_solve():
     import scipy.linalg
 
-    from whitenoise_verify.numeric.surfaces.mesh import eigenvalues_below
+    from whitenoise_verify.numeric.surfaces.lowest import eigenvalues_below
 
     mesh = icosphere(2)
     stiffness, mass = operators(mesh)
@@ -250,26 +250,56 @@ def test_the_inertia_count_matches_a_dense_solve():
         assert eigenvalues_below(stiffness, mass, tau) == int((dense < tau).sum())
 
 
-def test_an_eigenvalue_missed_by_lanczos_is_detected_and_solved_again(monkeypatch):
-    """eigsh can miss one copy of a multiple eigenvalue; simulate it once and expect the retry to repair it."""
+def _one_copy_per_eigenvalue(real):
+    """eigsh as Lanczos is in exact arithmetic: one vector per distinct eigenvalue it converges to.
+
+    A single start vector meets each eigenspace in one direction only, so without rounding
+    every further copy of a multiple eigenvalue is missed, on any machine and with any BLAS;
+    a solver that only asks again for more, from the same start, never gets them.
+    """
+    def eigsh(*args, **kwargs):
+        w, v = real(*args, **kwargs)
+        order = np.argsort(w)
+        w, v = w[order], v[:, order]
+        first = np.concatenate([[True], np.diff(w) > 1e-6 * np.abs(w[1:])])
+        return w[first], v[:, first]
+
+    return eigsh
+
+
+def test_every_copy_of_a_multiple_eigenvalue_is_found_when_lanczos_finds_one_copy_of_each(monkeypatch):
+    import scipy.linalg
     import scipy.sparse.linalg as sla
 
-    real, calls = sla.eigsh, []
-
-    def forgetful(*args, **kwargs):
-        w, v = real(*args, **kwargs)
-        calls.append(kwargs["k"])
-        if len(calls) == 1:  # drop one copy of the degree-2 eigenvalue
-            return np.delete(w, 5), np.delete(v, 5, axis=1)
-        return w, v
-
     mesh = icosphere(2)
-    expected = eigenbasis(mesh, 11)  # whole eigenspaces (3 + 5 + 3): a cut one has no fixed basis
-    monkeypatch.setattr(sla, "eigsh", forgetful)
-    repaired = eigenbasis(mesh, 11)
-    assert len(calls) >= 2 and calls[1] > calls[0]
-    np.testing.assert_allclose(repaired.eigenvalues, expected.eigenvalues, rtol=1e-10)
+    stiffness, mass = operators(mesh)
+    dense = scipy.linalg.eigh(stiffness.toarray(), mass.toarray(), eigvals_only=True)
+    expected = eigenbasis(mesh, 24)  # whole eigenspaces (3 + 5 + 3 + 4 + 5 + 4): a cut one has no fixed basis
+    calls = []
+    one_copy = _one_copy_per_eigenvalue(sla.eigsh)
+
+    def counted(*args, **kwargs):
+        calls.append(kwargs["k"])
+        return one_copy(*args, **kwargs)
+
+    monkeypatch.setattr(sla, "eigsh", counted)
+    repaired = eigenbasis(mesh, 24)
+    assert len(calls) >= 5  # the multiplicity 5 takes at least five rounds of one new copy each
+    np.testing.assert_allclose(repaired.eigenvalues, dense[1:25], rtol=1e-10)
     np.testing.assert_allclose(repaired.values, expected.values, atol=1e-8)
+
+
+@pytest.mark.parametrize("subdivisions, mode_counts", [(2, range(4, 80)), (3, (20, 29, 47, 48, 99, 120))])
+def test_the_eigenvalues_are_the_dense_solve_s_at_every_mode_count(subdivisions, mode_counts):
+    """Every count, including those that cut an eigenspace (20, 29 missed a copy on one machine)."""
+    import scipy.linalg
+
+    mesh = icosphere(subdivisions)
+    stiffness, mass = operators(mesh)
+    dense = scipy.linalg.eigh(stiffness.toarray(), mass.toarray(), eigvals_only=True)
+    for modes in mode_counts:
+        np.testing.assert_allclose(eigenbasis(mesh, modes).eigenvalues, dense[1:modes + 1], rtol=1e-9,
+                                   err_msg=f"modes={modes}")
 
 
 def test_white_envelope_spans_the_exact_spread_of_the_radial_mean():

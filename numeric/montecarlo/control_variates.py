@@ -92,10 +92,10 @@ def power_means_of(p: np.ndarray, max_power: int) -> np.ndarray:
 
 def _block(basis: str, n_samples: int, k: int, max_power: int, seed: int, role: int, block: int,
            size: int) -> tuple[int, list[dict[str, CoMoments]]]:
-    import finufft
+    from whitenoise_verify.numeric.spectra.plans import type1_plan
 
     samples = stream(seed, STREAM_TAG, role, n_samples, block).random((size, n_samples))
-    plan = finufft.Plan(1, (2 * k + 1,), n_trans=1, eps=NUFFT_EPS, isign=-1, nthreads=1, modeord=0)
+    plan = type1_plan((2 * k + 1,), NUFFT_EPS)
     # mode j: exp(-i j t x); t = 2 pi puts j on the integers, t = pi on the half-integers j/2
     scale = 2.0 * np.pi if basis == "complex" else np.pi
     strengths = np.ones(n_samples, dtype=np.complex128)

@@ -47,11 +47,11 @@ def frequencies(basis: str, k_max: int = POOL_K) -> np.ndarray:
 
 
 def _block(n_samples: int, seed: int, block: int, size: int, k_max: int) -> tuple[int, list[dict[str, Moments]]]:
-    import finufft
+    from whitenoise_verify.numeric.spectra.plans import type1_plan
 
     samples = stream(seed, 6, n_samples, block).random((size, n_samples))
     modes = 4 * k_max + 1  # j = -2K..2K
-    plan = finufft.Plan(1, (modes,), n_trans=1, eps=POOL_EPS, isign=-1, nthreads=1, modeord=0)
+    plan = type1_plan((modes,), POOL_EPS)
     strengths = np.ones(n_samples, dtype=np.complex128)
     sums = np.empty((size, 2 * k_max), dtype=np.complex128)
     for r in range(size):

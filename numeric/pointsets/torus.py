@@ -23,6 +23,7 @@ from whitenoise_verify.derivations.general import cross, general_covariance, gen
 from whitenoise_verify.derivations.torus import check_torus_basis, complex_pair_covariance, pair_moments
 
 from whitenoise_verify.numeric import validation
+from whitenoise_verify.numeric.spectra.plans import achievable_eps, type1_plan
 from whitenoise_verify.numeric.streams import stream
 from whitenoise_verify.numeric.pointsets.rings import (Ring, RingLayout, expected_unbiased_variance, measure,
     unbiased_variance_expectation)
@@ -51,6 +52,10 @@ def read_points(path: Path) -> np.ndarray:
     return read_plane_points(path).points
 
 
+TRANSFORM_EPS = 1e-12
+"""finufft's requested precision in ``averaged_periodogram``: |F| is off by at most about eps * N."""
+
+
 def ring_vectors(r_low: float, width: float, r_max: int) -> list[tuple[int, int]]:
     k = range(-r_max, r_max + 1)
     return [(a, b) for a in k for b in k if (a, b) != (0, 0) and r_low <= np.hypot(a, b) < r_low + width]
@@ -58,11 +63,9 @@ def ring_vectors(r_low: float, width: float, r_max: int) -> list[tuple[int, int]
 
 def _complex_grid(points: np.ndarray, k_max: int) -> np.ndarray:
     """F(k) = sum_j exp(-2 pi i k . x_j) for k in [-k_max, k_max]^2, per set: finufft type 1 in 2D."""
-    import finufft
-
     sets, n_samples, _ = points.shape
     modes = 2 * k_max + 1
-    plan = finufft.Plan(1, (modes, modes), n_trans=1, eps=1e-12, isign=-1, nthreads=1, modeord=0)
+    plan = type1_plan((modes, modes), TRANSFORM_EPS)
     strengths = np.ones(n_samples, dtype=np.complex128)
     out = np.empty((sets, modes, modes), dtype=np.complex128)
     for s in range(sets):
@@ -148,22 +151,20 @@ def check_grid_memory(k_max: int, n_samples: int, remedy: str = "use fewer or na
                               f"{remedy}")
 
 
-def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int, eps: float = 1e-12) -> np.ndarray:
+def averaged_periodogram(basis: str, point_sets: np.ndarray, k_max: int, eps: float = TRANSFORM_EPS) -> np.ndarray:
     """The K-averaged periodogram at every integer vector with |kx|, |ky| <= k_max: grid[kx + k_max, ky + k_max].
 
     One finufft type-1 transform per set, accumulated, so memory does not grow with K;
     ``eps`` is finufft's requested relative precision (the tests hold it against a direct sum).
     cos-cos: 2 cos(u) cos(v) = Re e^{-i(u+v)} + Re e^{-i(u-v)}, a cos factor at 0 is 1, not sqrt 2.
     """
-    import finufft
-
     basis = check_torus_basis(basis)
     if basis not in RING_BASES:
         raise InvalidArgument(f"basis={basis!r} has no ring measurement; allowed: {', '.join(map(repr, RING_BASES))}")
     sets, n_samples, _ = point_sets.shape
     check_grid_memory(k_max, n_samples)
     modes = 2 * k_max + 1
-    plan = finufft.Plan(1, (modes, modes), n_trans=1, eps=eps, isign=-1, nthreads=1, modeord=0)
+    plan = type1_plan((modes, modes), eps)
     strengths = np.ones(n_samples, dtype=np.complex128)
     total = np.zeros((modes, modes))
     k = np.arange(-k_max, k_max + 1)
@@ -183,8 +184,6 @@ def wavevectors(k_max: int) -> tuple[np.ndarray, np.ndarray]:
     return np.meshgrid(k, k, indexing="ij")
 
 
-TRANSFORM_EPS = 1e-12
-"""finufft's requested precision in ``averaged_periodogram``: |F| is off by at most about eps * N."""
 DOUBLE_ROUNDING = 2.0**-53
 """How far a coordinate read into a double may be from the file's decimal (half an ulp below 1)."""
 SINGLE_ROUNDING = 2.0**-25
@@ -193,16 +192,18 @@ ROUND_OFF_MARGIN = 100.0
 """A factor 10 in amplitude on the bounds below, so that a ring called round-off is far inside them."""
 
 
-def round_off_floor(n_samples: int, k_outer: float, coordinate_rounding: float = DOUBLE_ROUNDING) -> float:
+def round_off_floor(n_samples: int, k_outer: float, coordinate_rounding: float = DOUBLE_ROUNDING,
+                    transform_eps: float = TRANSFORM_EPS) -> float:
     """The largest ring mean that rounding alone can produce in a ring reaching |k| = k_outer.
 
-    F(k) = sum_j exp(-2 pi i k . x_j) is off by at most eps N from the transform and by at
+    F(k) = sum_j exp(-2 pi i k . x_j) is off by at most eps N from the transform (``transform_eps``,
+    what the grid's plan asked for: ``plans.achievable_eps``) and by at
     most 2 pi |k| delta N from coordinates off by delta (each phase moves by 2 pi |k| delta),
     so P = |F|^2 / N by at most N (eps + 2 pi |k| delta)^2: a ring whose mean is below that
     (times ``ROUND_OFF_MARGIN``) holds no power that can be told from zero, and its
     anisotropy, a ratio of two round-off values, is undefined (a regular grid's empty rings).
     """
-    return ROUND_OFF_MARGIN * n_samples * (TRANSFORM_EPS + 2 * math.pi * k_outer * coordinate_rounding) ** 2
+    return ROUND_OFF_MARGIN * n_samples * (transform_eps + 2 * math.pi * k_outer * coordinate_rounding) ** 2
 
 
 @dataclass(frozen=True)
@@ -358,6 +359,7 @@ def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout,
     runs_k, n_samples, _ = point_sets.shape
     k_max = grid_radius(layout)
     grid = averaged_periodogram(basis, point_sets, k_max)
+    transform_eps = achievable_eps(TRANSFORM_EPS, (2 * k_max + 1,) * 2)
     ring, sizes, means, variances = ring_moments(grid, layout)
     kx, ky = wavevectors(k_max)
     order = np.argsort(ring, kind="stable")
@@ -371,5 +373,5 @@ def measure_layout(basis: str, point_sets: np.ndarray, layout: RingLayout,
         reach = float(np.sqrt((members**2).sum(axis=1).max())) if n else float(high)
         rows.append(RingRow(float(low), float(high), n, float(means[i]) if n else None,
                             float(variances[i]) if n >= 2 else None, white_mean, white_sd, white_var,
-                            round_off_floor(n_samples, reach, coordinate_rounding)))
+                            round_off_floor(n_samples, reach, coordinate_rounding, transform_eps)))
     return rows, grid

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from whitenoise_verify.numeric import validation
+from whitenoise_verify.numeric.spectra.plans import type1_plan
 
 
 GRID_EPS = 1e-12
@@ -13,9 +14,7 @@ GRID_EPS = 1e-12
 
 def grid_plan(k_max: int, eps: float = GRID_EPS):
     """finufft's type-1 plan for the modes -k_max..k_max (reusable: new points per run)."""
-    import finufft
-
-    return finufft.Plan(1, (2 * k_max + 1,), n_trans=1, eps=eps, isign=-1, nthreads=1, modeord=0)
+    return type1_plan((2 * k_max + 1,), eps)
 
 
 def grid_sums(basis: str, samples: np.ndarray, k_max: int, eps: float = GRID_EPS, plan=None) -> np.ndarray:

@@ -25,9 +25,11 @@ import numpy as np
 
 from whitenoise_verify.numeric.spectra.phase import sample_parts, split, turns_from_parts
 from whitenoise_verify.numeric.spectra.direct import direct_sums
+from whitenoise_verify.numeric.spectra.plans import type1_plan
 
 LATTICE_EPS = 1e-13
-"""finufft's requested precision on the lattice paths (errors relative to sum |c_j| = N)."""
+"""finufft's requested precision on the lattice paths (errors relative to sum |c_j| = N); a lattice of more
+than about 2e2 modes asks for its rounding floor instead (``plans.achievable_eps``)."""
 TAYLOR_TAIL = 1e-17
 WINDOW_GAP = 64  # integer frequencies further apart than this start a new window
 WINDOW_SPAN = 1 << 15  # the largest half-width one window may need: 22 terms x 2^16 modes x 16 B = 23 MiB
@@ -147,15 +149,13 @@ def _progression(omegas: np.ndarray, n_samples: int):
 def lattice_sums(samples: np.ndarray, a: float, h: float, k: np.ndarray, d: np.ndarray,
                  eps: float = LATTICE_EPS) -> np.ndarray:
     """F(a + k_i h + d_i) for each run: shape (runs, len(k)), complex."""
-    import finufft
-
     runs, n_samples = samples.shape
     span = int(np.max(np.abs(k)))
     terms = taylor_terms(float(np.max(np.abs(d))))
     common = terms > 1 and bool(np.all(d == d[0]))
     if common:  # one residual for all (half-integers, say): fold it into the strengths, one term
         terms = 1
-    plan = finufft.Plan(1, (2 * span + 1,), n_trans=terms, eps=eps, isign=-1, nthreads=1, modeord=0)
+    plan = type1_plan((2 * span + 1,), eps, n_trans=terms)
     p = np.arange(terms)[:, None]  # Taylor orders
     factorial = np.array([math.factorial(i) for i in range(terms)], dtype=np.float64)[:, None]
     residual = np.zeros_like(d) if common else d

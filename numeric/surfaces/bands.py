@@ -31,7 +31,8 @@ from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.general import (cross, general_covariance, general_mean_power,
     general_variance, kappa, rho)
 
-from whitenoise_verify.numeric.surfaces.mesh import Eigenbasis, area_uniform, interpolate, one_blas_thread
+from whitenoise_verify.numeric.surfaces.lowest import one_blas_thread
+from whitenoise_verify.numeric.surfaces.mesh import Eigenbasis, area_uniform, interpolate
 from whitenoise_verify.numeric.pointsets.eigenspaces import (DEGENERATE_GAP, eigenspaces, haar_band,
     white_haar_variance)
 from whitenoise_verify.numeric.pointsets.rings import Ring, expected_unbiased_variance
@@ -74,7 +75,7 @@ def fourth_moments(basis: Eigenbasis, modes: np.ndarray | None = None, chunk: in
     root = np.linalg.cholesky(quadratic_gram()).T  # G = R^T R
     weights = np.sqrt(mesh.areas / mesh.area)
     total = np.zeros((values.shape[1], values.shape[1]))
-    with one_blas_thread():  # see numeric.mesh.one_blas_thread
+    with one_blas_thread():  # see numeric.surfaces.lowest.one_blas_thread
         for start in range(0, len(mesh.faces), chunk):
             part = slice(start, start + chunk)
             q = _square_coefficients(values[mesh.faces[part]])  # (triangles, 6, modes)

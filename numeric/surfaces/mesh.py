@@ -24,6 +24,7 @@ from functools import cached_property
 import numpy as np
 
 from whitenoise_verify.derivations.errors import InvalidArgument
+from whitenoise_verify.numeric.surfaces.lowest import DEGENERATE_GAP, lowest_pairs
 
 DEGENERATE_AREA = 1e-12  # a triangle with area below this fraction of its longest edge squared is degenerate
 
@@ -179,9 +180,6 @@ def _rayleigh_ritz(stiffness, mass, area: float, vectors: np.ndarray):
     return eigenvalues / area, vectors @ coefficients  # S c = mu (M / area) c, so lambda = mu / area
 
 
-DEGENERATE_GAP = 1e-6  # eigenvalues closer than this (relative) form one eigenspace, e.g. by symmetry
-
-
 def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
     """Fix the basis inside each degenerate eigenspace, which eigsh returns in an arbitrary rotation.
 
@@ -211,70 +209,14 @@ def _canonical(eigenvalues: np.ndarray, values: np.ndarray) -> np.ndarray:
     return values * np.where(sign_weight @ values < 0, -1.0, 1.0)
 
 
-def one_blas_thread():
-    """BLAS on one thread: ARPACK's level-2 calls gain little from threads, and on a shared
-    2-core machine two spinning OpenBLAS threads made the 200-mode solve 3-4 times slower
-    (96 s against 27 s at load 8, measured here)."""
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1, user_api="blas")
-
-
-def eigenvalues_below(stiffness, mass, tau: float) -> int:
-    """How many eigenvalues of S f = lambda M f lie below tau: Sylvester's inertia of S - tau M.
-
-    SuperLU with a symmetric ordering and no pivoting factors the symmetric S - tau M as
-    L D L^T (U = D L^T); the negative entries of D count the eigenvalues below tau.
-    """
-    import scipy.sparse.linalg as sla
-
-    factor = sla.splu((stiffness - tau * mass).tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                      options=dict(SymmetricMode=True))
-    if not (factor.perm_r == factor.perm_c).all():
-        raise RuntimeError("SuperLU pivoted off the diagonal: the inertia count does not apply")
-    return int((factor.U.diagonal() < 0).sum())
-
-
-MAX_ATTEMPTS = 3
-
-
-def _lowest_pairs(stiffness, mass, k: int, sigma: float, solve):
-    """The k lowest eigenpairs by eigsh in shift-invert mode, checked to miss none.
-
-    Lanczos can miss a copy of a multiple eigenvalue (seen here on an icosphere, whose
-    degree-6 eigenspaces have multiplicity up to 5); the inertia count below the
-    largest one found tells, and the solve is repeated with room for the missing ones.
-    The start vector is seeded (stream (12, 3, vertices)) so that a run repeats exactly.
-    """
-    import scipy.sparse.linalg as sla
-
-    from whitenoise_verify.numeric.streams import stream
-
-    n = stiffness.shape[0]
-    inverse = sla.LinearOperator(stiffness.shape, matvec=solve, dtype=np.float64)
-    start = stream(0, 12, 3, n).standard_normal(n)
-    asked = k
-    for _ in range(MAX_ATTEMPTS):
-        asked = min(asked, n - 2)
-        with one_blas_thread():
-            eigenvalues, vectors = sla.eigsh(stiffness, k=asked, M=mass, sigma=sigma, which="LM", OPinv=inverse,
-                                             v0=start)
-        order = np.argsort(eigenvalues)
-        eigenvalues, vectors = eigenvalues[order], vectors[:, order]
-        tau = eigenvalues[-1] * (1 - DEGENERATE_GAP)
-        missing = eigenvalues_below(stiffness, mass, tau) - int((eigenvalues < tau).sum())
-        if missing == 0:
-            return eigenvalues[:k], vectors[:, :k]
-        asked += missing + 8
-    raise RuntimeError(f"eigsh missed {missing} eigenvalues below {tau:.6g} after {MAX_ATTEMPTS} attempts")
-
-
 def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
     """The first ``modes`` non-constant eigenfunctions, normalized under the area-uniform measure.
 
     ``progress(solves)`` is called after each sparse solve of the shift-invert iteration.
     """
     import scipy.sparse.linalg as sla
+
+    from whitenoise_verify.numeric.streams import stream
 
     modes = check_modes(modes, mesh)
     stiffness, mass = operators(mesh)
@@ -291,12 +233,8 @@ def eigenbasis(mesh: Mesh, modes: int, progress=None) -> Eigenbasis:
         return factor.solve(np.asarray(x, dtype=np.float64))
 
     k = modes + 1  # the constant comes first
-    if k >= stiffness.shape[0] - 2:  # ARPACK needs k < n - 1; a tiny mesh is solved densely
-        from scipy.linalg import eigh
-
-        eigenvalues, vectors = eigh(stiffness.toarray(), mass.toarray())
-    else:
-        eigenvalues, vectors = _lowest_pairs(stiffness, mass, k, sigma, solve)
+    start = stream(0, 12, 3, stiffness.shape[0]).standard_normal(stiffness.shape[0])  # seeded: a run repeats
+    _, vectors = lowest_pairs(stiffness, mass, k, sigma, solve, start)
     ritz, values = _rayleigh_ritz(stiffness, mass, mesh.area, vectors[:, 1:k])
     return Eigenbasis(mesh, ritz, _canonical(ritz, values), solves[0])
 
