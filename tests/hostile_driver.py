@@ -1,13 +1,15 @@
 """Run many command lines as real processes, cheaply: fork each from one warm interpreter, with limits.
 
 ``python hostile_driver.py CASES.json RESULTS.json`` reads a list of cases ({"id", "argv",
-"cwd", "tmp", "seconds", "memory"}), and for each forks a child that moves into the case's
-own working directory, points TMPDIR (and ``tempfile``) at the case's own temporary
-directory, sets its address-space limit (``RLIMIT_AS``, what ``prlimit --as`` sets) and an
-alarm of ``seconds`` (its default action kills the child), sends stdout and stderr to
-files, runs the command line (``whitenoise_verify.commands.cli.main``) and exits with its
-code.  Two children run at a time.  The results (code, or the signal that ended the child,
-stdout, stderr, seconds) are written as JSON.  The tests run this driver itself under
+"cwd", "tmp", "cpu_seconds", "seconds", "memory"}), and for each forks a child that moves into
+the case's own working directory, points TMPDIR (and ``tempfile``) at the case's own temporary
+directory, sets its address-space limit (``RLIMIT_AS``, what ``prlimit --as`` sets), its CPU
+time limit (``RLIMIT_CPU``: SIGXCPU at ``cpu_seconds``, the bound on a case's work, which the
+machine's load does not move) and a wall-clock alarm of ``seconds`` (a generous bound for a
+case that waits without working; its default action kills the child), sends stdout and
+stderr to files, runs the command line (``whitenoise_verify.commands.cli.main``) and exits
+with its code.  Two children run at a time.  The results (code, or the signal that ended the
+child, stdout, stderr, seconds, the load when it ended) are written as JSON.  The tests run this driver itself under
 ``timeout`` and ``prlimit`` (tests/test_hostile_table.py).
 
 Forking from a warm interpreter skips the 1-3 s of start-up and imports that a fresh
@@ -51,6 +53,7 @@ def _child(case: dict) -> None:
         os.environ["TMPDIR"] = case["tmp"]
         tempfile.tempdir = case["tmp"]
         resource.setrlimit(resource.RLIMIT_AS, (case["memory"], case["memory"]))
+        resource.setrlimit(resource.RLIMIT_CPU, (case["cpu_seconds"], case["cpu_seconds"] + 5))
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
         signal.alarm(case["seconds"])
         out = os.open(os.path.join(case["tmp"], "..", "stdout"), os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
@@ -80,7 +83,8 @@ def _result(case: dict, status: int, seconds: float) -> dict:
             texts[name] = ""
     ended = os.WTERMSIG(status) if os.WIFSIGNALED(status) else None
     return {"id": case["id"], "code": os.WEXITSTATUS(status) if ended is None else None, "signal": ended,
-            "seconds": seconds, **texts}
+            "seconds": seconds, "load": os.getloadavg()[0], "cpu_bound": case["cpu_seconds"],
+            "wall_bound": case["seconds"], **texts}
 
 
 def run(cases: list[dict]) -> list[dict]:

@@ -9,6 +9,8 @@ import time
 
 import pytest
 
+from limits import Deadline, communicate
+
 from whitenoise_verify.commands.cli import main
 from whitenoise_verify.derivations import InvalidArgument
 from whitenoise_verify.derivations.claims import claims
@@ -132,9 +134,9 @@ def test_an_overrun_of_the_time_limit_is_one_line_and_exit_3(capsys, monkeypatch
     from whitenoise_verify.commands import check
 
     monkeypatch.setattr(check, "decide", _slow_decide)
-    start = time.monotonic()
+    deadline = Deadline(30)
     assert main(["check", "E[P] = 1", "--time-limit", "1"]) == 3
-    assert time.monotonic() - start < 30
+    deadline.check("check --time-limit 1")
     err = capsys.readouterr().err.strip()
     assert err == ("whitenoise-verify: error: checking the statement 'E[P] = 1' ran past the time limit of 1 s "
                    "and was stopped (--time-limit raises it)")
@@ -185,13 +187,14 @@ def test_a_signal_during_a_guarded_check_ends_the_checking_process_too(tmp_path,
     marker = tmp_path / "marker"
     process = subprocess.Popen([sys.executable, "-c", SLOW_CHECK, str(marker)], stderr=subprocess.PIPE, text=True,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 60
+    deadline = Deadline(60)
     while not marker.exists():
-        assert time.monotonic() < deadline and process.poll() is None
+        deadline.check("waiting for the guarded check to start")
+        assert process.poll() is None, process.communicate()
         time.sleep(0.05)
     child = int(open(f"/proc/{process.pid}/task/{process.pid}/children").read().split()[0])
     process.send_signal(signum)
-    _, err = process.communicate(timeout=20)
+    _, err = communicate(process, 20, f"the checking process after {signal.Signals(signum).name}")
     assert process.returncode == code and "Traceback" not in err
     assert not os.path.exists(f"/proc/{child}") or open(f"/proc/{child}/stat").read().split()[2] == "Z"
 

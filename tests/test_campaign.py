@@ -3,8 +3,6 @@
 import dataclasses
 import io
 import json
-import subprocess
-import sys
 from contextlib import redirect_stdout
 
 import pytest
@@ -134,11 +132,11 @@ def test_a_wrong_exact_value_would_be_rejected():
     (["montecarlo", "--runs", "2000", "--budget", "5"], "not allowed with argument"),
     (["montecarlo", "--workers", "0"], "0 must be an integer >= 1"),
 ])
-def test_montecarlo_usage_errors(argv, needle):
-    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], capture_output=True, text=True)
-    assert done.returncode == 2 and done.stdout == ""
-    lines = done.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0], done.stderr
+def test_montecarlo_usage_errors(argv, needle, capsys):
+    assert main(argv) == 2  # in this process: the hostile-input table runs such lines as processes
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert out == "" and len(lines) == 1 and needle in lines[0], err
 
 
 def test_budget_plans_at_least_the_minimum_and_says_so():

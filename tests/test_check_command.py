@@ -1,7 +1,6 @@
 """whitenoise-verify check: one statement, a file of claims for CI, and every bad input a one-line error."""
 
 import json
-import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 

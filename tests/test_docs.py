@@ -16,12 +16,13 @@ import doctest
 import os
 import re
 import shutil
-import subprocess
 import sys
 import textwrap
 from pathlib import Path
 
 import pytest
+
+from limits import run
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
@@ -78,8 +79,8 @@ def _environment(scratch: Path) -> dict:
 
 def run_console(body: str, scratch: Path, where: str) -> None:
     for command, expected, code in commands(body):
-        done = subprocess.run(["bash", "-c", command], cwd=scratch, env=_environment(scratch), capture_output=True,
-                              text=True, timeout=600)
+        done = run(["bash", "-c", command], 600, cwd=scratch, env=_environment(scratch), capture_output=True,
+                   text=True)
         got = done.stdout + done.stderr
         assert done.returncode == code, f"{where}: $ {command}\nexit {done.returncode}, expected {code}\n{got}"
         assert _matches(expected, got), f"{where}: $ {command}\nexpected:\n{expected}\ngot:\n{got}"

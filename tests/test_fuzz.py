@@ -15,6 +15,8 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
+from limits import ran_past, stretched
+
 from whitenoise_verify.commands.cli import main
 from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.derivations.statements import user_claim
@@ -33,11 +35,14 @@ def captured():
 
 @contextmanager
 def bounded(seconds: int = BOUND_SECONDS):
+    """A wall bound on one example, stretched by the load (tests/limits.py)."""
+    bound = max(1, round(stretched(seconds)))
+
     def expire(signum, frame):
-        raise TimeoutError(f"past the {seconds} s bound")
+        raise TimeoutError(ran_past("the example", bound))
 
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.alarm(seconds)
+    signal.alarm(bound)
     try:
         yield
     finally:

@@ -23,7 +23,7 @@ import sympy as sp
 from whitenoise_verify.derivations.haar import (T1, T2, d, haar_square_sum, isotropic_coefficient,
     isotropic_coefficient_gaussian, projection_fourth_moment, white_trace_moments)
 from whitenoise_verify.numeric.montecarlo.campaign import Check
-from whitenoise_verify.numeric.pointsets.eigenspaces import eigenspaces, haar_band, white_haar_variance
+from whitenoise_verify.numeric.pointsets.eigenspaces import eigenspaces, haar_band
 from whitenoise_verify.numeric.streams import stream
 
 from test_psa_reference import _assert_family

@@ -3,7 +3,8 @@
 Each case is a command line, the exit code it must end with and words of the one line it must print on stderr
 (naming the bad value).  Every case runs as its own process, forked from one warm interpreter by
 ``hostile_driver.py`` (so a case costs its own work, not 1-3 s of start-up), with RLIMIT_AS 4 GiB (what
-``prlimit --as`` sets) and an alarm of CASE_SECONDS; the driver itself runs under ``timeout`` and ``prlimit``.
+``prlimit --as`` sets), a CPU-time limit of CASE_CPU_SECONDS and a wall alarm of CASE_SECONDS stretched by the
+load; the driver itself runs under ``timeout`` (DRIVER_SECONDS, stretched) and ``prlimit``.
 Each case has its own empty working directory and TMPDIR, which must be as empty after as before: no file
 left behind.  The inputs (FIFOs, links to /dev/zero, forged headers, sparse giant files, broken dialects)
 are made once, read-only, in FIXTURES.
@@ -11,6 +12,7 @@ are made once, read-only, in FIXTURES.
 
 import json
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -20,9 +22,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from limits import CORES, ran_past, stretched
+
 USAGE, ENVIRONMENT = 2, 3
-CASE_SECONDS = 60  # a bound, not a speed goal: each case here ends in well under a second to a few seconds
-DRIVER_SECONDS = 900
+CASE_CPU_SECONDS = 60  # a bound on work, not a speed goal: each case ends in well under a second to a few seconds
+CASE_SECONDS = 300  # wall, for a case that waits without working; stretched by the load (tests/limits.py)
+DRIVER_SECONDS = 900  # the whole table takes about 60 s on an idle 2-core machine; stretched by the load
 MEMORY = 4 << 30
 BIG = "1" + "0" * 400
 BOMB = "E[P] = " + "*".join(["123456789012345678901234567890"] * 11)
@@ -378,6 +383,18 @@ CASES = [
 ]
 
 
+def _ending(result: dict) -> str:
+    """Which bound ended a case, in words."""
+    signum = result["signal"]
+    if signum == signal.SIGXCPU:
+        return f"ran past its CPU-time bound of {result['cpu_bound']} s (RLIMIT_CPU)"
+    if signum == signal.SIGALRM:
+        return f"ran past its wall bound of {result['wall_bound']} s (load {result['load']:.1f} on {CORES} cores)"
+    if signum == signal.SIGKILL:
+        return f"killed (SIGKILL) after {result['seconds']:.0f} s: the CPU-time hard bound, or out of memory"
+    return f"killed by {signal.Signals(signum).name} after {result['seconds']:.0f} s"
+
+
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
     """Every case run once, two at a time, by the driver under timeout and prlimit."""
@@ -392,13 +409,16 @@ def results(tmp_path_factory):
         (base / "work").mkdir(parents=True)
         (base / "tmp").mkdir()
         cases.append({"id": name, "argv": [a.replace(F, str(fixtures)) for a in argv], "cwd": str(base / "work"),
-                      "tmp": str(base / "tmp"), "seconds": CASE_SECONDS, "memory": MEMORY})
+                      "tmp": str(base / "tmp"), "cpu_seconds": CASE_CPU_SECONDS,
+                      "seconds": int(stretched(CASE_SECONDS)), "memory": MEMORY})
     (root / "cases.json").write_text(json.dumps(cases))
     driver = Path(__file__).with_name("hostile_driver.py")
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "WHITENOISE_VERIFY_SYMBOLIC_WORKERS": "1"}
-    done = subprocess.run(["timeout", "-k", "10", str(DRIVER_SECONDS), "prlimit", f"--as={8 << 30}", "--",
+    bound = stretched(DRIVER_SECONDS)
+    done = subprocess.run(["timeout", "-k", "10", f"{bound:.0f}", "prlimit", f"--as={8 << 30}", "--",
                            sys.executable, str(driver), str(root / "cases.json"), str(root / "results.json")],
                           capture_output=True, text=True, env=env)
+    assert done.returncode != 124, ran_past(f"the hostile-input driver ({len(cases)} cases)", bound)
     assert done.returncode == 0, done.stderr[-3000:]
     by_id = {r["id"]: r for r in json.loads((root / "results.json").read_text())}
     after = {str(p): p.stat().st_mtime_ns for p in fixtures.rglob("*") if not p.is_fifo()}
@@ -418,7 +438,7 @@ def test_the_table_has_at_least_150_cases_over_every_command():
 def test_a_hostile_input_is_one_line_with_its_code_in_bounded_time_and_leaves_nothing(results, k):
     _, _, code, fragment = CASES[k]
     result, work, tmp = results[k]
-    assert result["signal"] is None, f"killed by signal {result['signal']} (time or memory bound)"
+    assert result["signal"] is None, _ending(result)
     err = result["stderr"]
     assert "Traceback" not in err, err
     lines = err.strip().splitlines()
@@ -426,3 +446,19 @@ def test_a_hostile_input_is_one_line_with_its_code_in_bounded_time_and_leaves_no
     assert fragment in lines[0], lines[0]
     assert result["code"] == code, (result["code"], lines[0])
     assert list(work.iterdir()) == [] and list(tmp.iterdir()) == [], "a file was left behind"
+
+
+def test_a_case_past_its_cpu_bound_is_ended_by_sigxcpu_and_said_so(tmp_path):
+    """The bound on a case's work is CPU time, which load does not move; the message names it."""
+    (tmp_path / "work").mkdir()
+    (tmp_path / "tmp").mkdir()
+    case = {"id": "spin", "argv": ["montecarlo", "--runs", "1e8"], "cwd": str(tmp_path / "work"),
+            "tmp": str(tmp_path / "tmp"), "cpu_seconds": 1, "seconds": 600, "memory": MEMORY}
+    (tmp_path / "cases.json").write_text(json.dumps([case]))
+    done = subprocess.run([sys.executable, str(Path(__file__).with_name("hostile_driver.py")),
+                           str(tmp_path / "cases.json"), str(tmp_path / "results.json")], capture_output=True,
+                          text=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    (result,) = json.loads((tmp_path / "results.json").read_text())
+    assert result["signal"] == signal.SIGXCPU and result["seconds"] < 300
+    assert _ending(result) == "ran past its CPU-time bound of 1 s (RLIMIT_CPU)"

@@ -10,6 +10,8 @@ import time
 import numpy as np
 import pytest
 
+from limits import Deadline, run, wait
+
 from whitenoise_verify.numeric.montecarlo import cluster
 from whitenoise_verify.numeric.montecarlo.campaign import run_campaign
 from whitenoise_verify.numeric.exact import exact_value
@@ -102,13 +104,13 @@ def test_campaign_json_is_bitwise_the_same_on_a_dask_cluster():
 
 
 def test_unreachable_scheduler_is_one_line_exit_2():
-    start = time.monotonic()
-    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--scheduler",
-                           "tcp://127.0.0.1:9"], capture_output=True, text=True, timeout=60)
+    deadline = Deadline(30)  # 3 s of connection timeout plus start-up
+    done = run([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--scheduler", "tcp://127.0.0.1:9"], 60,
+               capture_output=True, text=True)
     assert done.returncode == 2 and done.stdout == ""
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "cannot be reached" in lines[0], done.stderr
-    assert time.monotonic() - start < 30  # 3 s of connection timeout plus start-up on a loaded machine
+    deadline.check("montecarlo --scheduler tcp://127.0.0.1:9")
 
 
 def _tree_rss_kib(pid: int) -> int:
@@ -148,8 +150,8 @@ def test_huge_run_stays_bounded_and_a_signal_ends_it_and_its_workers(signum):
                                 "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
-        deadline, workers, peak = time.monotonic() + 60, [], 0
-        while time.monotonic() < deadline and len(workers) < 2:
+        deadline, workers, peak = Deadline(60), [], 0
+        while deadline.elapsed() < deadline.bound and len(workers) < 2:
             time.sleep(0.25)
             workers = _children(process.pid)
         assert len(workers) >= 2, "the worker processes never started"
@@ -157,10 +159,10 @@ def test_huge_run_stays_bounded_and_a_signal_ends_it_and_its_workers(signum):
             time.sleep(0.25)
             peak = max(peak, _tree_rss_kib(process.pid))
         assert peak < 1 << 20, f"{peak / 2**10:.0f} MiB"
-        start = time.monotonic()
+        ending = Deadline(2.0 + 1.0)  # 2 s, and the polling's own second
         process.send_signal(signum)
-        process.wait(timeout=10)
-        assert time.monotonic() - start < 2.0 + 1.0  # 2 s, and the polling's own second
+        wait(process, 10, f"montecarlo after {signal.Signals(signum).name}")
+        ending.check(f"montecarlo's ending after {signal.Signals(signum).name}")
         time.sleep(0.2)
         assert not any(_alive(w) for w in workers)
     finally:

@@ -15,6 +15,8 @@ import time
 
 import pytest
 
+from limits import Deadline, communicate, run, wait
+
 PRELUDE = """
 import os, sys, time
 from whitenoise_verify.derivations import latex_document
@@ -57,10 +59,10 @@ def sandbox(tmp_path):
 def _start(script: str, argv: list[str], env: dict, marker) -> subprocess.Popen:
     process = subprocess.Popen([sys.executable, "-c", script, *argv], env=env, text=True,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 60
+    deadline = Deadline(60)
     while not (marker.exists() and marker.read_text().strip()):
         assert process.poll() is None, process.communicate()
-        assert time.monotonic() < deadline, "the subprocess never reached the point to interrupt"
+        deadline.check("the subprocess, before reaching the point to interrupt,")
         time.sleep(0.05)
     return process
 
@@ -77,7 +79,7 @@ def test_signal_during_the_pdf_build_removes_the_scratch_directory_and_stops_pdf
     engine_pid = int(marker.read_text())
     assert _running(engine_pid)
     process.send_signal(signum)
-    stdout, stderr = process.communicate(timeout=20)
+    stdout, stderr = communicate(process, 20, f"latex --pdf after {signal.Signals(signum).name}")
     assert process.returncode == code
     assert stderr.strip().splitlines() == [f"whitenoise-verify: {message}; temporary files removed"]
     assert list((tmp_path / "tmp").iterdir()) == []
@@ -102,7 +104,7 @@ def test_signal_between_temporary_and_rename_leaves_no_hidden_file(sandbox, sign
     temporary = marker.read_text()
     assert os.path.basename(temporary).startswith(".derivation.tex.") and os.path.exists(temporary)
     process.send_signal(signum)
-    process.communicate(timeout=20)
+    communicate(process, 20, f"latex after {signal.Signals(signum).name}")
     assert process.returncode == code
     assert list(out.iterdir()) == []
 
@@ -126,7 +128,7 @@ def test_closed_pipe_ends_quietly_with_141(argv, tmp_path):
     process.stdout.read(10)
     process.stdout.close()  # the reader goes away, as `| head -c 10` does
     stderr = process.stderr.read()
-    assert process.wait(timeout=60) == 141
+    assert wait(process, 60, "symbolic into a closed pipe") == 141
     assert stderr == b""
 
 
@@ -144,13 +146,14 @@ def test_sigterm_to_montecarlo_with_workers_is_143_terminated_not_sigint():
     process = subprocess.Popen([sys.executable, "-m", "whitenoise_verify", "montecarlo", "--runs", "1e9",
                                 "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60
+        deadline = Deadline(60)
         while len(open(f"/proc/{process.pid}/task/{process.pid}/children").read().split()) < 2:
-            assert time.monotonic() < deadline and process.poll() is None, "the workers never started"
+            deadline.check("montecarlo --workers 2, before its workers started,")
+            assert process.poll() is None, "montecarlo ended before its workers started"
             time.sleep(0.1)
         time.sleep(0.5)  # blocks in flight
         process.send_signal(signal.SIGTERM)
-        _, stderr = process.communicate(timeout=20)
+        _, stderr = communicate(process, 20, "montecarlo --workers 2 after SIGTERM")
     finally:
         if process.poll() is None:
             process.kill()
@@ -164,8 +167,7 @@ def test_help_and_version_into_a_closed_pipe_are_141(argv):
     read_end, write_end = os.pipe()
     os.close(read_end)  # the reader is gone before anything is written
     try:
-        done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], stdout=write_end,
-                              stderr=subprocess.PIPE, timeout=60)
+        done = run([sys.executable, "-m", "whitenoise_verify", *argv], 60, stdout=write_end, stderr=subprocess.PIPE)
     finally:
         os.close(write_end)
     assert done.returncode == 141 and done.stderr == b""
@@ -173,9 +175,8 @@ def test_help_and_version_into_a_closed_pipe_are_141(argv):
 
 @pytest.mark.parametrize("argv", [["--version"], ["torus", "0.3", "0.3"], ["symbolic", "--json"]])
 def test_a_closed_stdout_is_one_line_and_exit_3_never_a_traceback(argv):
-    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], stdout=subprocess.DEVNULL,
-                          stderr=subprocess.PIPE, text=True, timeout=60, close_fds=True,
-                          preexec_fn=lambda: os.close(1))
+    done = run([sys.executable, "-m", "whitenoise_verify", *argv], 60, stdout=subprocess.DEVNULL,
+               stderr=subprocess.PIPE, text=True, close_fds=True, preexec_fn=lambda: os.close(1))
     assert done.returncode == 3
     assert done.stderr.strip().splitlines() == [
         "whitenoise-verify: error: standard output is closed (>&-): nothing can be printed; redirect it, "

@@ -8,7 +8,6 @@ the command line, its JSON and its usage errors.
 """
 
 import json
-import subprocess
 import sys
 from fractions import Fraction
 from math import comb, factorial, prod
@@ -17,6 +16,8 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy import stats
+
+from limits import run
 
 from whitenoise_verify import derivations
 from whitenoise_verify.numeric.estimators import CoMoments
@@ -320,8 +321,7 @@ def test_checks_have_the_campaign_s_json_fields(at_1024):
 
 
 def _command(*argv):
-    return subprocess.run([sys.executable, "-m", "whitenoise_verify", "montecarlo", *argv],
-                          capture_output=True, text=True, timeout=600)
+    return run([sys.executable, "-m", "whitenoise_verify", "montecarlo", *argv], 600, capture_output=True, text=True)
 
 
 def test_targeted_command_json_and_text():

@@ -1,22 +1,33 @@
 """``whitenoise-verify value`` and the exact ``torus``: the exact value at a point, its digits, the form in N
 at that omega; omega read exactly in every spelling; bad input one line with exit 2."""
 
+import io
 import json
 import subprocess
 import sys
+from contextlib import redirect_stderr, redirect_stdout
 
 import pytest
 import sympy as sp
 
+from limits import Deadline
+
+from whitenoise_verify.commands.cli import main
 from whitenoise_verify.numeric import exact_value
 
 
 def run(*argv):
-    return subprocess.run([sys.executable, "-m", "whitenoise_verify", *argv], capture_output=True, text=True)
+    """The command run in this process: its exit code, stdout and stderr (a process each cost 1-3 s of start-up;
+    the first test runs a real one)."""
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        code = main(list(argv))
+    return subprocess.CompletedProcess(argv, code, out.getvalue(), err.getvalue())
 
 
 def test_the_issue_example_prints_the_exact_value_its_digits_and_the_form_in_N():
-    done = run("value", "variance", "--basis", "real", "--N", "64", "--omega", "1/2")
+    done = subprocess.run([sys.executable, "-m", "whitenoise_verify", "value", "variance", "--basis", "real", "--N",
+                           "64", "--omega", "1/2"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[0] == "variance, real basis, N = 64, omega = 1/2"
@@ -71,10 +82,11 @@ def test_an_exact_form_past_the_time_limit_is_one_line_and_exit_3(monkeypatch, c
     from whitenoise_verify.derivations import values
 
     monkeypatch.setattr(values, "at_frequency", lambda *args, **kwargs: time.sleep(30))  # SymPy's simplify, stuck
-    started = time.monotonic()
+    deadline = Deadline(10)
     assert main(["value", "mean", "--N", "4", "--omega", "1/3", "--time-limit", "1"]) == 3
     out, err = capsys.readouterr()
-    assert time.monotonic() - started < 10 and out == ""
+    deadline.check("value --time-limit 1")
+    assert out == ""
     assert err == "whitenoise-verify: error: the value at omega = 1/3 ran past the time limit of 1 s and was " \
                   "stopped (--time-limit raises it)\n"
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
-from functools import cache
 
 from whitenoise_verify.commands.surface import bench_lines as surface_bench  # noqa: F401 (issue 12: the surface eigen-solve goal)
 

@@ -111,7 +111,7 @@ def _simulated(basis: str, n_samples: int, omegas, runs: int, seed: int):
         if not first:  # the rate is measured from the first result on, past the workers' start-up
             first.append((now, done[0]))
             return
-        (t0, d0), elapsed = first[0], now - first[0][0]
+        (_, d0), elapsed = first[0], now - first[0][0]
         if not said and done[0] < runs and elapsed > 0.5:
             estimate = now - start + (runs - done[0]) * elapsed / (done[0] - d0)
             said.append(estimate)

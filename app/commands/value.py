@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import sympy as sp
 
-from whitenoise_verify.derivations.errors import InvalidArgument
 from whitenoise_verify.io.exits import EXIT_OK
 from whitenoise_verify.commands import identity
 from whitenoise_verify.commands.arguments import at_least, at_least_one, typed

@@ -6,7 +6,7 @@ from typing import Callable
 
 import sympy as sp
 
-from whitenoise_verify.derivations.claims.notation import A_r, E_P, E_P2, R_m, S_m, Var_P, difference, exact_forms
+from whitenoise_verify.derivations.claims.notation import E_P, E_P2, Var_P, difference, exact_forms
 from whitenoise_verify.derivations.induction import step_residual
 from whitenoise_verify.derivations.model import N, n, omega
 from whitenoise_verify.derivations.torus import omega1, omega2, torus_moments
