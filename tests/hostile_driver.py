@@ -39,7 +39,12 @@ def _warm() -> None:
     from whitenoise_verify.derivations.statements import grammar
 
     grammar.parser()
-    for module in ("scipy.sparse.linalg", "igl", "threadpoolctl", "tqdm", "matplotlib"):
+    # the claims' module-level forms (1.3 s), the report and LaTeX layers, the campaign and figures:
+    # imports only, so every case still derives, caches and reads as a fresh process does
+    for module in ("whitenoise_verify.derivations.claims", "whitenoise_verify.derivations.report",
+                   "whitenoise_verify.derivations.statements.claim", "whitenoise_verify.derivations.latex_document",
+                   "whitenoise_verify.numeric.montecarlo.campaign", "whitenoise_verify.numeric.plots.figures",
+                   "scipy.sparse.linalg", "igl", "threadpoolctl", "tqdm", "matplotlib"):
         try:
             __import__(module)
         except ImportError:

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from limits import CORES, ran_past, stretched
+from limits import CORES, ran_past, run, stretched
 
 USAGE, ENVIRONMENT = 2, 3
 CASE_CPU_SECONDS = 60  # a bound on work, not a speed goal: each case ends in well under a second to a few seconds
@@ -448,17 +448,33 @@ def test_a_hostile_input_is_one_line_with_its_code_in_bounded_time_and_leaves_no
     assert list(work.iterdir()) == [] and list(tmp.iterdir()) == [], "a file was left behind"
 
 
-def test_a_case_past_its_cpu_bound_is_ended_by_sigxcpu_and_said_so(tmp_path):
-    """The bound on a case's work is CPU time, which load does not move; the message names it."""
+def _run_one(tmp_path, argv: list[str], cpu_seconds: int) -> dict:
+    """One case through the driver, as the table's are."""
     (tmp_path / "work").mkdir()
     (tmp_path / "tmp").mkdir()
-    case = {"id": "spin", "argv": ["montecarlo", "--runs", "1e8"], "cwd": str(tmp_path / "work"),
-            "tmp": str(tmp_path / "tmp"), "cpu_seconds": 1, "seconds": 600, "memory": MEMORY}
+    case = {"id": "one", "argv": argv, "cwd": str(tmp_path / "work"), "tmp": str(tmp_path / "tmp"),
+            "cpu_seconds": cpu_seconds, "seconds": 600, "memory": MEMORY}
     (tmp_path / "cases.json").write_text(json.dumps([case]))
-    done = subprocess.run([sys.executable, str(Path(__file__).with_name("hostile_driver.py")),
-                           str(tmp_path / "cases.json"), str(tmp_path / "results.json")], capture_output=True,
-                          text=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    done = run([sys.executable, str(Path(__file__).with_name("hostile_driver.py")), str(tmp_path / "cases.json"),
+                str(tmp_path / "results.json")], 300, capture_output=True, text=True,
+               env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
     assert done.returncode == 0, done.stderr[-3000:]
     (result,) = json.loads((tmp_path / "results.json").read_text())
+    return result
+
+
+def test_a_case_past_its_cpu_bound_is_ended_by_sigxcpu_and_said_so(tmp_path):
+    """The bound on a case's work is CPU time, which load does not move; the message names it."""
+    result = _run_one(tmp_path, ["montecarlo", "--runs", "1e8", "--workers", "1"], 1)
     assert result["signal"] == signal.SIGXCPU and result["seconds"] < 300
     assert _ending(result) == "ran past its CPU-time bound of 1 s (RLIMIT_CPU)"
+
+
+def test_a_worker_killed_by_its_cpu_limit_is_one_line_and_exit_3(tmp_path):
+    """A worker that dies (the OOM killer, a CPU-time limit, a kill) is the machine's failure, not a bug."""
+    result = _run_one(tmp_path, ["montecarlo", "--runs", "1e8", "--workers", "2"], 2)
+    assert result["signal"] is None, _ending(result)
+    assert result["code"] == ENVIRONMENT and "Traceback" not in result["stderr"], result["stderr"][-2000:]
+    assert result["stderr"].strip().splitlines()[-1] == (
+        "whitenoise-verify: error: a Monte Carlo worker process killed by SIGXCPU (its CPU-time limit); the run "
+        "was stopped")

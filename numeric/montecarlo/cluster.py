@@ -137,6 +137,24 @@ class LocalPool:
                 conn.send((fn, args))
                 self._busy[conn] = index
 
+    def _death(self, conn):
+        """The machine's failure, not ours (exit 3): a worker killed by a signal (the OOM killer, a CPU-time
+        limit, a user's kill) or gone without an answer."""
+        from whitenoise_verify.io.exits import EnvironmentFailure
+
+        process = next(p for p, c in self._workers if c is conn)
+        process.join(1.0)
+        code = process.exitcode
+        if code is not None and code < 0:
+            import signal
+
+            how = f"killed by {signal.Signals(-code).name}"
+            why = {signal.SIGKILL: " (out of memory, or a kill)", signal.SIGXCPU: " (its CPU-time limit)"}
+            how += why.get(-code, "")
+        else:
+            how = "ended without an answer" if code is None else f"ended with status {code}"
+        return EnvironmentFailure(f"a Monte Carlo worker process {how}; the run was stopped")
+
     def result_of(self, index: int):
         from multiprocessing.connection import wait
 
@@ -146,7 +164,7 @@ class LocalPool:
                 try:
                     outcome = conn.recv()
                 except (EOFError, OSError):
-                    raise RuntimeError("a worker process died (killed, or out of memory)") from None
+                    raise self._death(conn) from None
                 self._done[self._busy.pop(conn)] = outcome
             self._dispatch()
         ok, value = self._done.pop(index)
