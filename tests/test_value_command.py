@@ -18,10 +18,15 @@ from whitenoise_verify.numeric import exact_value
 
 def run(*argv):
     """The command run in this process: its exit code, stdout and stderr (a process each cost 1-3 s of start-up;
-    the first test runs a real one)."""
+    the first test runs a real one).  The exact forms' wall-clock limit (default 60 s) is raised to its
+    maximum: an irrational omega at 40 digits takes 10 s here, past 60 s at load 9 (the limit's own tests
+    set it)."""
+    argv = list(argv)
+    if argv[:1] in (["value"], ["torus"]) and not any(a.startswith("--time-limit") for a in argv):
+        argv += ["--time-limit", "3600"]
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
-        code = main(list(argv))
+        code = main(argv)
     return subprocess.CompletedProcess(argv, code, out.getvalue(), err.getvalue())
 
 

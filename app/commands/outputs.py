@@ -30,6 +30,34 @@ def _remove_stale(pdf: Path, tex: Path) -> str:
     return f"; the older {pdf.name} there was removed, as it no longer matches {tex.name}"
 
 
+def _run_to_the_end(argv: list[str], cwd: str) -> subprocess.CompletedProcess:
+    """subprocess.run, but an interrupted run kills the child and waits until it has ended.
+
+    run's own handler waits only 0.25 s after Ctrl-C, and a signal that comes while Popen is still
+    starting the child (the child may already run; on a loaded machine that lasts) leaves no Popen
+    to kill: both left the engine running after we had ended.  So SIGINT and SIGTERM wait, blocked,
+    until the child is known (the child itself starts with the mask we had).
+    """
+    import signal
+
+    interrupts = {signal.SIGINT, signal.SIGTERM}
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, interrupts)
+    try:
+        process = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   preexec_fn=lambda: signal.pthread_sigmask(signal.SIG_SETMASK, mask))
+    except BaseException:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        raise
+    try:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # a signal that came meanwhile is handled here
+        stdout, stderr = process.communicate()
+    except BaseException:
+        process.kill()
+        process.wait()  # SIGKILL cannot be ignored: this ends as soon as the child is scheduled
+        raise
+    return subprocess.CompletedProcess(argv, process.returncode, stdout, stderr)
+
+
 def build_pdf(tex: Path) -> tuple[Path, str]:
     """Compile ``tex`` in a scratch directory and move the PDF beside it: (pdf, pdflatex's page line).
 
@@ -42,11 +70,11 @@ def build_pdf(tex: Path) -> tuple[Path, str]:
         raise EnvironmentFailure("neither pdflatex nor latexmk is installed, so no PDF was built "
                                  "(Debian: apt-get install texlive-latex-base); the .tex files are written"
                                  + _remove_stale(pdf, tex))
-    # The scratch directory goes on Ctrl-C and on SIGTERM (exits.sigterm_raises), and subprocess.run
-    # kills the engine when interrupted, so nothing of the build outlives the command.
+    # The scratch directory goes on Ctrl-C and on SIGTERM (exits.sigterm_raises), and the engine is
+    # killed and waited for, so nothing of the build outlives the command.
     with tempfile.TemporaryDirectory(prefix="whitenoise-latex-") as scratch:
         shutil.copy(tex, scratch)
-        done = subprocess.run([*engine, tex.name], cwd=scratch, capture_output=True, text=True)
+        done = _run_to_the_end([*engine, tex.name], scratch)
         built = Path(scratch) / (tex.stem + ".pdf")
         if done.returncode != 0 or not built.exists():
             errors = [line for line in done.stdout.splitlines() if line.startswith("!")]
